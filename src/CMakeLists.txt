@@ -1,0 +1,37 @@
+# One library per layer; arrows point downwards only (README "Architecture").
+
+add_library(inkplay_common STATIC common/error.cpp)
+target_include_directories(inkplay_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# sim/: the ink model. Standard library and TBB only.
+add_library(inkplay_sim STATIC
+  sim/state.cpp sim/stamp.cpp sim/paper.cpp sim/simulation.cpp sim/render.cpp
+  sim/deposit.cpp sim/seep.cpp sim/blocking.cpp sim/collide.cpp sim/stream.cpp
+  sim/macroscopic.cpp sim/advect.cpp sim/fixture.cpp)
+target_link_libraries(inkplay_sim PUBLIC inkplay_common TBB::tbb)
+
+# config/: the parameter table and the thesis config-file parser.
+add_library(inkplay_config STATIC config/param_table.cpp config/param_set.cpp)
+target_link_libraries(inkplay_config PUBLIC inkplay_common OpenImageIO::OpenImageIO_Util)
+
+# color/: OpenColorIO.
+add_library(inkplay_color STATIC color/color_pipeline.cpp)
+target_link_libraries(inkplay_color PUBLIC inkplay_sim PkgConfig::OCIO)
+
+# io/: OpenImageIO: sequences, frames in and out, textures.
+add_library(inkplay_io STATIC io/sequence.cpp io/frame_reader.cpp io/frame_writer.cpp io/textures.cpp)
+target_link_libraries(inkplay_io PUBLIC inkplay_sim OpenImageIO::OpenImageIO)
+
+# app/: the frame loop.
+add_library(inkplay_app STATIC
+  app/ink_params.cpp app/reporter.cpp app/frame_source.cpp app/frame_sink.cpp
+  app/paper_setup.cpp app/frame_loop.cpp)
+target_link_libraries(inkplay_app PUBLIC inkplay_config inkplay_color inkplay_io)
+target_compile_definitions(inkplay_app PRIVATE INKPLAY_VERSION="${PROJECT_VERSION}")
+
+# cli/: the inkplay executable, at the top of the build tree beside ocio/.
+add_executable(inkplay cli/main.cpp cli/options.cpp cli/param_listing.cpp)
+target_link_libraries(inkplay PRIVATE inkplay_app)
+target_compile_definitions(inkplay PRIVATE INKPLAY_VERSION="${PROJECT_VERSION}")
+set_target_properties(inkplay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+configure_file(${PROJECT_SOURCE_DIR}/ocio/config.ocio ${PROJECT_BINARY_DIR}/ocio/config.ocio COPYONLY)

@@ -1,0 +1,132 @@
+#include "app/frame_loop.h"
+
+#include "app/frame_sink.h"
+#include "app/frame_source.h"
+#include "app/ink_params.h"
+#include "app/paper_setup.h"
+#include "color/color_pipeline.h"
+#include "common/error.h"
+#include "io/sequence.h"
+#include "sim/simulation.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/strutil.h>
+
+#include <filesystem>
+#include <set>
+
+namespace inkplay::app {
+
+using OIIO::Strutil::fmt::format;
+namespace fs = OIIO::Filesystem;
+
+namespace {
+
+std::string canonical(const std::string& path)
+{
+    std::error_code ec;
+    auto p = std::filesystem::weakly_canonical(std::filesystem::path(path), ec);
+    return ec ? path : p.string();
+}
+
+/// An output name that would overwrite an input frame is refused before anything runs.
+void refuse_overwriting_inputs(const io::InputSpec& input, const std::vector<io::ScheduledFrame>& schedule,
+                               const FrameSink& sink)
+{
+    std::set<std::string> inputs;
+    if (input.numbered)
+        for (int n : input.present)
+            inputs.insert(canonical(input.file_for(n)));
+    else
+        inputs.insert(canonical(input.pattern));
+    for (const auto& frame : schedule) {
+        const std::string out = sink.name_for(frame.output_number);
+        if (inputs.count(canonical(out)))
+            throw Error(ErrorKind::usage, "output " + out + " would overwrite an input frame; choose another -o");
+    }
+}
+
+std::string describe_bytes(double bytes)
+{
+    if (bytes >= 1 << 30)
+        return format("{:.1f} GB", bytes / (1 << 30));
+    return format("{:.0f} MB", bytes / (1 << 20));
+}
+
+}  // namespace
+
+void run_job(const Job& job, Reporter& reporter)
+{
+    const config::ParamSet& params = job.params;
+    const std::string input_arg = !job.input.empty() ? job.input : params.path("tiff_in");
+    if (input_arg.empty())
+        throw Error(ErrorKind::usage, "no input: give an image or pattern, or set tiff_in in the config"
+                                      + (job.config_file.empty() ? std::string() : " (" + job.config_file + ")"));
+    const bool pipeline = !job.output.empty();
+    const std::string out_pattern = io::normalize_output_pattern(pipeline ? job.output : params.path("tiff_out"));
+
+    io::ScheduleRequest request;
+    request.input = io::parse_input(input_arg);
+    request.pipeline = pipeline;
+    request.frames = job.frames;
+    request.sim_step_exit = params.integer("simStepExit");
+    request.steps_per_frame = int(params.integer("stepsPerFrame"));
+    const auto schedule = io::make_schedule(request);
+    if (schedule.size() > 1 && !io::pattern_is_numbered(out_pattern))
+        throw Error(ErrorKind::usage, format("output '{}' has no frame number, but the run writes {} frames "
+                                             "(use e.g. out.#.exr)", out_pattern, schedule.size()));
+
+    const color::ColorPipeline colour(color::resolve_config_path(job.colorconfig, job.shipped_colorconfig));
+    const FrameSource source(params, colour);
+    const FrameSink sink(params, colour, out_pattern, job.aovs);
+    refuse_overwriting_inputs(request.input, schedule, sink);
+
+    // The first frame with an input sets the simulation's size.
+    const io::ScheduledFrame* first = nullptr;
+    for (const auto& f : schedule)
+        if (f.input && (first = &f))
+            break;
+    if (!first)
+        throw Error(ErrorKind::input_missing, input_arg + ": none of the scheduled frames has an input file");
+    sim::FramePixels first_pixels = source.read(*first->input);
+    const int width = first_pixels.rgb[0].width(), height = first_pixels.rgb[0].height();
+
+    const double sim_bytes = double(sim::Simulation::bytes_per_site()) * width * height;
+    const double io_bytes = double(width) * height * sizeof(float) * (4 /*read*/ + 8 /*stamp*/ + 4 /*render*/ + 8);
+    reporter.info(format("inkplay: {}x{} sites, {} frames, memory about {} ({} B/site for the simulation)", width,
+                         height, schedule.size(), describe_bytes(sim_bytes + io_bytes),
+                         sim::Simulation::bytes_per_site()));
+    reporter.info(format("colour: {} -> {} (working) -> {}, config {}",
+                         colour.space_for(params.text("inputColorSpace"), *first->input), colour.working_space(),
+                         sink.output_space(), colour.config_path()));
+
+    const std::string out_dir = fs::parent_path(sink.name_for(schedule.front().output_number));
+    if (!out_dir.empty() && !fs::is_directory(out_dir))
+        throw Error(ErrorKind::output, out_dir + ": output folder does not exist");
+    Paper paper = setup_paper(params, width, height, out_dir);
+    for (const auto& w : paper.warnings)
+        reporter.warning(w);
+    for (const auto& n : paper.notes)
+        reporter.info(n);
+
+    sim::Simulation simulation(width, height, ink_params(params));
+    simulation.set_paper(std::move(paper.grain), std::move(paper.alum), std::move(paper.pinning));
+
+    int done = 0;
+    for (const auto& frame : schedule) {
+        if (frame.input) {
+            const sim::FramePixels pixels =
+                &frame == first ? std::move(first_pixels) : source.read(*frame.input, width, height);
+            simulation.deposit(source.stamp(pixels));
+            reporter.detail(format("step {}: deposit {}", frame.number, fs::filename(*frame.input)));
+        } else {
+            reporter.detail(format("step {}: no input", frame.number));
+        }
+        for (int s = 0; s < frame.steps; ++s)
+            simulation.step();
+        const std::string written = sink.write(simulation.state(), frame.output_number);
+        reporter.progress(++done, int(schedule.size()), fs::filename(written));
+    }
+}
+
+}  // namespace inkplay::app

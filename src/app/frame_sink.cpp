@@ -1,0 +1,59 @@
+#include "app/frame_sink.h"
+
+#include "common/error.h"
+#include "io/sequence.h"
+#include "sim/render.h"
+
+#include <OpenImageIO/strutil.h>
+
+namespace inkplay::app {
+
+FrameSink::FrameSink(const config::ParamSet& params, const color::ColorPipeline& colour, std::string pattern,
+                     std::vector<std::string> aovs)
+    : m_colour(colour), m_pattern(std::move(pattern)), m_aovs(std::move(aovs))
+{
+    const std::string sample = name_for(0);
+    const io::FileFormat format = io::format_of(sample);
+    m_options.compression = io::resolve_compression(params.text("compression"), sample);
+    m_options.data_type = io::resolve_data_type(params.text("outputDataType"), sample);
+    // Compositors expect premultiplied EXR; TIFF keeps the thesis' unassociated alpha.
+    m_premultiply = format == io::FileFormat::exr;
+    m_options.unassociated_alpha = !m_premultiply;
+    m_options.metadata = {{"Software", "InkPlay " INKPLAY_VERSION}};
+    if (m_options.compression == "jpeg" && format == io::FileFormat::tiff)
+        throw Error(ErrorKind::config, "compression jpeg: OIIO writes JPEG-in-TIFF only for 8-bit RGB, and InkPlay "
+                                       "writes RGBA; use lzw or zip for " + sample);
+    if (!m_aovs.empty() && format != io::FileFormat::exr)
+        throw Error(ErrorKind::usage, "--aov needs EXR output (named layers); " + sample + " is not EXR");
+    for (const auto& name : m_aovs)
+        (void)sim::aov(sim::State(1, 1), name);  // throws for an unknown name
+    m_output_space = colour.space_for(params.text("outputColorSpace"), sample);
+}
+
+std::string FrameSink::name_for(int output_number) const { return io::format_frame(m_pattern, output_number); }
+
+std::string FrameSink::write(const sim::State& state, int output_number) const
+{
+    sim::Rendered image = sim::render(state);
+    auto& rgba = image.rgba;
+    m_colour.convert({&rgba[0], &rgba[1], &rgba[2]}, m_colour.working_space(), m_output_space);
+    if (m_premultiply)
+        for (int y = 0; y < state.height(); ++y)
+            for (int c = 0; c < 3; ++c)
+                for (int x = 0; x < state.width(); ++x)
+                    rgba[c].row(y)[x] *= rgba[3].row(y)[x];
+    std::vector<io::OutputChannel> channels = {{"R", &rgba[0]}, {"G", &rgba[1]}, {"B", &rgba[2]}, {"A", &rgba[3]}};
+    std::vector<sim::Aov> layers;  // AOVs are data: never colour-converted
+    for (const auto& name : m_aovs)
+        layers.push_back(sim::aov(state, name));
+    for (const auto& layer : layers)
+        for (size_t c = 0; c < layer.planes.size(); ++c)
+            channels.push_back({layer.name + "." + layer.channels[c], layer.planes[c]});
+    const std::string path = name_for(output_number);
+    io::WriteOptions options = m_options;
+    options.metadata.push_back({"ImageDescription", "InkPlay step " + std::to_string(state.step)});
+    io::write_frame_atomic(path, channels, options);
+    return path;
+}
+
+}  // namespace inkplay::app

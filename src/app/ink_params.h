@@ -1,0 +1,14 @@
+#pragma once
+/// \file ink_params.h
+/// The bridge from resolved config values to what sim/ takes.
+
+#include "config/param_set.h"
+#include "sim/params.h"
+#include "sim/stamp.h"
+
+namespace inkplay::app {
+
+sim::InkParams ink_params(const config::ParamSet& params);
+sim::StampRules stamp_rules(const config::ParamSet& params);
+
+}  // namespace inkplay::app

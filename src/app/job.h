@@ -1,0 +1,23 @@
+#pragma once
+/// \file job.h
+/// One run of the tool, as the command line (or a host) describes it.
+
+#include "config/param_set.h"
+
+#include <string>
+#include <vector>
+
+namespace inkplay::app {
+
+struct Job {
+    config::ParamSet params;            ///< resolved: defaults, config file, --set
+    std::string config_file;            ///< "" when none was read
+    std::string input;                  ///< input argument; "" = the config's tiff_in
+    std::string output;                 ///< -o pattern; "" = thesis mode (tiff_out)
+    std::vector<int> frames;            ///< --frames
+    std::vector<std::string> aovs;      ///< --aov
+    std::string colorconfig;            ///< --colorconfig
+    std::string shipped_colorconfig;    ///< ocio/config.ocio found beside the binary
+};
+
+}  // namespace inkplay::app

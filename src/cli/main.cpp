@@ -1,0 +1,142 @@
+/// inkplay: the command-line tool. Parses arguments, builds the Job, runs it, and is
+/// the one place where an Error becomes a message and an exit code.
+
+#include "app/frame_loop.h"
+#include "cli/options.h"
+#include "cli/param_listing.h"
+#include "common/error.h"
+#include "io/sequence.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
+#include <OpenImageIO/sysutil.h>
+
+#include <cstdio>
+#include <memory>
+
+#include <tbb/global_control.h>
+
+namespace {
+
+using namespace inkplay;
+namespace fs = OIIO::Filesystem;
+
+std::string beside_binary(const std::string& name)
+{
+    return fs::parent_path(OIIO::Sysutil::this_program_path()) + "/" + name;
+}
+
+std::string find_shipped_colorconfig()
+{
+    for (const char* rel : {"ocio/config.ocio", "../ocio/config.ocio", "../share/inkplay/ocio/config.ocio"}) {
+        const std::string p = beside_binary(rel);
+        if (fs::exists(p))
+            return p;
+    }
+    return beside_binary("ocio/config.ocio");  // named in the error if missing
+}
+
+config::ParamSet resolve_params(const std::string& config_file, const std::vector<std::string>& sets)
+{
+    config::ParamSet params;
+    std::vector<config::Diagnostic> errors;
+    if (!config_file.empty())
+        config::read_config_file(config_file, params, errors);
+    for (const auto& s : sets)
+        config::apply_override(s, params, errors);
+    config::throw_if_errors(errors);
+    return params;
+}
+
+app::Job make_job(const cli::Options& o)
+{
+    app::Job job;
+    for (const auto& arg : o.positional) {
+        std::string& slot = cli::looks_like_image(arg) ? job.input : job.config_file;
+        if (!slot.empty())
+            throw Error(ErrorKind::usage, "two " + std::string(&slot == &job.input ? "inputs" : "config files")
+                                              + " given: '" + slot + "' and '" + arg + "'");
+        slot = arg;
+    }
+    if (o.positional.empty()) {
+        // Thesis 4.2.2: no parameter means config.txt in the folder of the binary.
+        job.config_file = beside_binary("config.txt");
+        if (!fs::exists(job.config_file))
+            throw Error(ErrorKind::usage, "no arguments, and no config.txt beside the binary (looked for "
+                                              + job.config_file + "); see inkplay --help");
+    }
+    job.params = resolve_params(job.config_file, o.sets);
+    job.output = o.output;
+    if (!o.frames.empty())
+        job.frames = io::parse_frame_range(o.frames);
+    if (!o.aov.empty())
+        for (auto name : OIIO::Strutil::splitsv(o.aov, ","))
+            job.aovs.emplace_back(OIIO::Strutil::strip(name));
+    job.colorconfig = o.colorconfig;
+    job.shipped_colorconfig = find_shipped_colorconfig();
+    return job;
+}
+
+void print_error(const Error& e)
+{
+    std::fflush(stdout);
+    if (e.kind() == ErrorKind::config) {
+        // Each line is `file:line: key: message`, greppable as it stands.
+        std::fprintf(stderr, "%s\n", e.what());
+        std::fprintf(stderr, "inkplay: error: bad configuration, nothing was run\n");
+    } else {
+        std::fprintf(stderr, "inkplay: error: %s\n", e.what());
+    }
+}
+
+int run(int argc, const char** argv)
+{
+    const cli::Options o = cli::parse_options(argc, argv);
+    if (o.help) {
+        cli::print_help();
+        return 0;
+    }
+    if (o.version) {
+        std::printf("inkplay %s (OpenImageIO %s)\n", INKPLAY_VERSION, OIIO_VERSION_STRING);
+        return 0;
+    }
+    if (o.list_params) {
+        cli::print_param_table(stdout);
+        return 0;
+    }
+    if (!o.check.empty()) {
+        const config::ParamSet params = resolve_params(o.check, o.sets);
+        cli::print_resolved(params, stdout);
+        std::printf("%s: ok\n", o.check.c_str());
+        return 0;
+    }
+    const app::Job job = make_job(o);
+    std::unique_ptr<tbb::global_control> threads;
+    if (o.threads > 0) {
+        threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o.threads);
+        OIIO::attribute("threads", o.threads);
+    }
+    app::Reporter reporter(o.quiet ? app::Verbosity::quiet
+                                   : o.verbose ? app::Verbosity::verbose : app::Verbosity::normal);
+    app::run_job(job, reporter);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, const char** argv)
+{
+    try {
+        return run(argc, argv);
+    } catch (const Error& e) {
+        print_error(e);
+        return exit_code(e.kind());
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "inkplay: error: out of memory\n");
+        return exit_code(ErrorKind::internal);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "inkplay: error: internal: %s\n", e.what());
+        return exit_code(ErrorKind::internal);
+    }
+}

@@ -1,0 +1,89 @@
+#include "cli/options.h"
+
+#include "common/error.h"
+
+#include <OpenImageIO/argparse.h>
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/strutil.h>
+
+#include <cstdlib>
+
+namespace inkplay::cli {
+
+namespace {
+
+void build(OIIO::ArgParse& ap, Options& o)
+{
+    using Args = OIIO::cspan<const char*>;
+    auto last = [](Args a) { return std::string(a[a.size() - 1]); };
+    ap.intro("inkplay " INKPLAY_VERSION " -- watercolour and ink on absorbent paper (MoXi / InkPlay)")
+        .usage("inkplay [CONFIG.txt] [IN_PATTERN] [-o OUT_PATTERN] [--frames RANGE] [options]")
+        .add_help(false)
+        .exit_on_error(false);
+    ap.arg("filename").hidden().action([&](Args a) { o.positional.push_back(last(a)); });
+    ap.separator("Input and output:");
+    ap.arg("-o").nargs(1).metavar("OUT_PATTERN").help("write frames here (oiiotool patterns: out.#.exr, out.%04d.tif)")
+        .action([&](Args a) { o.output = last(a); });
+    ap.arg("--frames").nargs(1).metavar("RANGE").help("frames to run, e.g. 1001-1100 or 1-100x2")
+        .action([&](Args a) { o.frames = last(a); });
+    ap.arg("--aov").nargs(1).metavar("LIST")
+        .help("extra EXR layers: water,velocity,surface,flow,fixture,glue,kappa,grain,alum,pinning")
+        .action([&](Args a) { o.aov = last(a); });
+    ap.arg("--colorconfig").nargs(1).metavar("FILE").help("OCIO config (default: $OCIO, then the shipped one)")
+        .action([&](Args a) { o.colorconfig = last(a); });
+    ap.separator("Parameters:");
+    ap.arg("--set").nargs(1).metavar("KEY=VALUE").help("override a parameter (repeatable): --set omega=0.9")
+        .action([&](Args a) { o.sets.push_back(last(a)); });
+    ap.arg("-c").help("list every parameter: syntax, default, range, description")
+        .action([&](Args) { o.list_params = true; });
+    ap.arg("--config").help("same as -c").action([&](Args) { o.list_params = true; });
+    ap.arg("--check").nargs(1).metavar("CONFIG").help("validate a config and print every resolved parameter")
+        .action([&](Args a) { o.check = last(a); });
+    ap.separator("Running:");
+    ap.arg("--threads").nargs(1).metavar("N").help("worker threads (default: all cores)")
+        .action([&](Args a) {
+            const std::string v = last(a);
+            char* end = nullptr;
+            const long n = std::strtol(v.c_str(), &end, 10);
+            if (!end || *end || n < 0 || n > 1024)
+                throw Error(ErrorKind::usage, "--threads: '" + v + "' is not a thread count");
+            o.threads = int(n);
+        });
+    ap.arg("-v").help("one line per step: `step 9: deposit image_09.tif`").action([&](Args) { o.verbose = true; });
+    ap.arg("-q").help("only warnings and errors").action([&](Args) { o.quiet = true; });
+    ap.arg("--help").help("print this help").action([&](Args) { o.help = true; });
+    ap.arg("--version").help("print the version").action([&](Args) { o.version = true; });
+}
+
+}  // namespace
+
+Options parse_options(int argc, const char** argv)
+{
+    Options o;
+    OIIO::ArgParse ap;
+    build(ap, o);
+    if (ap.parse_args(argc, argv) < 0)
+        throw Error(ErrorKind::usage, ap.geterror() + " (see inkplay --help)");
+    if (o.verbose && o.quiet)
+        throw Error(ErrorKind::usage, "-v and -q contradict each other");
+    return o;
+}
+
+void print_help()
+{
+    Options o;
+    OIIO::ArgParse ap;
+    build(ap, o);
+    ap.print_help();
+    std::printf("\nWith no argument, inkplay reads config.txt beside the binary (thesis 4.2.2).\n"
+                "Exit codes: 0 ok, 64 usage, 65 corrupt input, 66 missing input, 70 diverged/internal,\n"
+                "73 cannot write output, 78 bad config.\n");
+}
+
+bool looks_like_image(const std::string& arg)
+{
+    const std::string ext = OIIO::Strutil::lower(OIIO::Filesystem::extension(arg));
+    return ext == ".tif" || ext == ".tiff" || ext == ".exr" || arg.find_first_of("#@") != std::string::npos;
+}
+
+}  // namespace inkplay::cli

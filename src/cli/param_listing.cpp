@@ -1,0 +1,37 @@
+#include "cli/param_listing.h"
+
+#include <string>
+
+namespace inkplay::cli {
+
+void print_param_table(std::FILE* out)
+{
+    const auto& table = config::param_table();
+    std::fprintf(out, "InkPlay config file syntax (thesis 4.2.2): one parameter per line, values separated\n"
+                      "by commas or semicolons; names ignore case, spaces, tabs and underscores; lines\n"
+                      "starting with / * # ' | ! are comments. %zu parameters:\n",
+                 table.size());
+    std::string group;
+    for (const auto& def : table) {
+        if (def.group != group) {
+            group = def.group;
+            std::fprintf(out, "\n%s\n", group.c_str());
+        }
+        const std::string range = config::describe_range(def);
+        std::fprintf(out, "  %-40s default: %s%s%s\n      %s\n", config::describe_syntax(def).c_str(),
+                     def.default_value.empty() ? "(unset)" : def.default_value.c_str(),
+                     range.empty() ? "" : "   range: ", range.c_str(), def.description.c_str());
+        if (!def.why_default.empty())
+            std::fprintf(out, "      default because: %s\n", def.why_default.c_str());
+    }
+}
+
+void print_resolved(const config::ParamSet& params, std::FILE* out)
+{
+    for (const auto& def : config::param_table()) {
+        const std::string value = params.has(def.name) ? params.written(def.name) : "(unset)";
+        std::fprintf(out, "%-20s = %-28s (%s)\n", def.name.c_str(), value.c_str(), params.origin(def.name).c_str());
+    }
+}
+
+}  // namespace inkplay::cli

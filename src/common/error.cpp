@@ -1,0 +1,19 @@
+#include "common/error.h"
+
+namespace inkplay {
+
+int exit_code(ErrorKind kind)
+{
+    switch (kind) {
+    case ErrorKind::usage: return 64;
+    case ErrorKind::config: return 78;
+    case ErrorKind::input_missing: return 66;
+    case ErrorKind::input_corrupt: return 65;
+    case ErrorKind::output: return 73;
+    case ErrorKind::numerical: return 70;
+    case ErrorKind::internal: return 70;
+    }
+    return 70;
+}
+
+}  // namespace inkplay

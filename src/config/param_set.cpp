@@ -1,0 +1,213 @@
+#include "config/param_set.h"
+
+#include "common/error.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/strutil.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+namespace inkplay::config {
+
+using OIIO::Strutil::fmt::format;
+
+std::string Diagnostic::str() const
+{
+    return key.empty() ? format("{}: {}", where, message) : format("{}: {}: {}", where, key, message);
+}
+
+ParamSet::ParamSet()
+{
+    for (const ParamDef& def : param_table()) {
+        Entry e{{}, "default"};
+        if (!def.default_value.empty()) {
+            if (def.type == ParamType::text)
+                e.values = {def.default_value};
+            else
+                for (auto v : OIIO::Strutil::splitsv(def.default_value, ","))
+                    e.values.emplace_back(OIIO::Strutil::strip(v));
+        }
+        m_entries[normalize_key(def.name)] = std::move(e);
+    }
+}
+
+std::optional<std::string> ParamSet::set(const ParamDef& def, const std::vector<std::string>& values,
+                                         const std::string& origin)
+{
+    if (auto problem = validate(def, values))
+        return problem;
+    Entry& e = m_entries[normalize_key(def.name)];
+    e.values = values;
+    if (def.type == ParamType::choice || def.type == ParamType::boolean)
+        for (auto& v : e.values)
+            v = OIIO::Strutil::lower(v);
+    e.origin = origin;
+    return std::nullopt;
+}
+
+const ParamSet::Entry& ParamSet::entry(const std::string& name) const
+{
+    auto it = m_entries.find(normalize_key(name));
+    if (it == m_entries.end())
+        throw Error(ErrorKind::internal, "no parameter named " + name + " in the table");
+    return it->second;
+}
+
+bool ParamSet::has(const std::string& name) const { return !entry(name).values.empty(); }
+
+double ParamSet::real(const std::string& name) const { return reals(name).at(0); }
+
+std::vector<double> ParamSet::reals(const std::string& name) const
+{
+    const Entry& e = entry(name);
+    if (e.values.empty())
+        throw Error(ErrorKind::internal, "parameter " + name + " has no value");
+    std::vector<double> out;
+    for (const auto& v : e.values)
+        out.push_back(std::strtod(v.c_str(), nullptr));
+    return out;
+}
+
+long long ParamSet::integer(const std::string& name) const { return (long long)real(name); }
+
+bool ParamSet::boolean(const std::string& name) const
+{
+    const std::string v = text(name);
+    return v == "1" || v == "true" || v == "yes" || v == "on";
+}
+
+std::string ParamSet::text(const std::string& name) const
+{
+    const Entry& e = entry(name);
+    return e.values.empty() ? std::string() : e.values[0];
+}
+
+std::string ParamSet::origin(const std::string& name) const { return entry(name).origin; }
+
+std::string ParamSet::written(const std::string& name) const
+{
+    return OIIO::Strutil::join(entry(name).values, ", ");
+}
+
+std::string ParamSet::path(const std::string& name) const
+{
+    const std::string p = text(name);
+    if (p.empty() || base_dir.empty() || OIIO::Filesystem::path_is_absolute(p))
+        return p;
+    return base_dir + "/" + p;
+}
+
+namespace {
+
+bool is_comment(std::string_view line)
+{
+    return !line.empty() && std::strchr("/*#'|!", line.front()) != nullptr;
+}
+
+void apply_line(const std::string& key, const std::vector<std::string>& values, const std::string& where,
+                ParamSet& params, std::vector<Diagnostic>& errors, const std::string& origin)
+{
+    const ParamDef* def = find_param(key);
+    if (!def) {
+        auto suggestion = suggest_param(key);
+        errors.push_back({where, key,
+                          "unknown parameter" + (suggestion ? "; did you mean '" + *suggestion + "'?" : std::string())});
+        return;
+    }
+    if (auto problem = params.set(*def, values, origin))
+        errors.push_back({where, def->name, *problem});
+}
+
+/// Splits "key, v1; v2" into the key and its values. A text parameter takes the
+/// rest of the line as its one value, so paths may hold commas.
+void split_assignment(std::string_view line, std::string_view separators, std::string& key,
+                      std::vector<std::string>& values)
+{
+    const size_t cut = line.find_first_of(separators);
+    key = std::string(OIIO::Strutil::strip(line.substr(0, cut)));
+    values.clear();
+    if (cut == std::string_view::npos)
+        return;
+    std::string_view rest = line.substr(cut + 1);
+    const ParamDef* def = find_param(key);
+    if (def && def->type == ParamType::text) {
+        values.emplace_back(OIIO::Strutil::strip(rest));
+        return;
+    }
+    std::string field;
+    for (char c : rest) {
+        if (c == ',' || c == ';') {
+            values.emplace_back(OIIO::Strutil::strip(field));
+            field.clear();
+        } else {
+            field += c;
+        }
+    }
+    values.emplace_back(OIIO::Strutil::strip(field));
+}
+
+}  // namespace
+
+void read_config_file(const std::string& path, ParamSet& params, std::vector<Diagnostic>& errors)
+{
+    std::ifstream in(path);
+    if (!in) {
+        errors.push_back({path, "", format("cannot read: {}", std::strerror(errno))});
+        return;
+    }
+    params.base_dir = OIIO::Filesystem::parent_path(path);
+    std::map<std::string, int> first_line;  // normalised key -> line
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+        ++number;
+        if (!line.empty() && line.back() == '\r')
+            line.pop_back();
+        const std::string_view stripped = OIIO::Strutil::strip(line);
+        if (stripped.empty() || is_comment(stripped))
+            continue;
+        std::string key;
+        std::vector<std::string> values;
+        split_assignment(stripped, ",;", key, values);
+        const std::string where = format("{}:{}", path, number);
+        if (const ParamDef* def = find_param(key)) {
+            auto [it, fresh] = first_line.emplace(normalize_key(def->name), number);
+            if (!fresh) {
+                errors.push_back({where, def->name, format("set twice: lines {} and {}", it->second, number)});
+                continue;
+            }
+        }
+        apply_line(key, values, where, params, errors, where);
+    }
+    if (in.bad())
+        errors.push_back({path, "", format("read error: {}", std::strerror(errno))});
+}
+
+void apply_override(const std::string& assignment, ParamSet& params, std::vector<Diagnostic>& errors)
+{
+    std::string key;
+    std::vector<std::string> values;
+    if (assignment.find('=') == std::string::npos) {
+        errors.push_back({"--set", assignment, "expected key=value"});
+        return;
+    }
+    split_assignment(assignment, "=", key, values);
+    apply_line(key, values, "--set", params, errors, "--set");
+}
+
+void throw_if_errors(const std::vector<Diagnostic>& errors)
+{
+    if (errors.empty())
+        return;
+    std::string message;
+    for (const auto& d : errors) {
+        if (!message.empty())
+            message += '\n';
+        message += d.str();
+    }
+    throw Error(ErrorKind::config, message);
+}
+
+}  // namespace inkplay::config

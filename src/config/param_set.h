@@ -1,0 +1,67 @@
+#pragma once
+/// \file param_set.h
+/// Resolved parameter values: the table's defaults, then a config file, then
+/// command-line overrides. Each value remembers where it came from.
+
+#include "config/param_table.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace inkplay::config {
+
+/// One problem found while reading parameters, printed as `where: key: message`.
+struct Diagnostic {
+    std::string where;  ///< "config.txt:12" or "--set"
+    std::string key;
+    std::string message;
+    std::string str() const;
+};
+
+class ParamSet {
+public:
+    /// Every parameter at its table default.
+    ParamSet();
+
+    /// Validates and stores; returns the problem instead when there is one.
+    std::optional<std::string> set(const ParamDef& def, const std::vector<std::string>& values,
+                                   const std::string& origin);
+
+    /// False for a parameter without default that nobody set (maskingColourRGB).
+    bool has(const std::string& name) const;
+    double real(const std::string& name) const;
+    std::vector<double> reals(const std::string& name) const;
+    long long integer(const std::string& name) const;
+    bool boolean(const std::string& name) const;
+    std::string text(const std::string& name) const;
+    /// "default", "config.txt:4" or "--set".
+    std::string origin(const std::string& name) const;
+    /// The values as they would be written in a config file.
+    std::string written(const std::string& name) const;
+
+    /// Folder that relative paths in the config are resolved against ("" = cwd).
+    std::string base_dir;
+    /// A path parameter resolved against base_dir.
+    std::string path(const std::string& name) const;
+
+private:
+    struct Entry {
+        std::vector<std::string> values;
+        std::string origin;
+    };
+    const Entry& entry(const std::string& name) const;
+    std::map<std::string, Entry> m_entries;  // keyed by normalize_key(name)
+};
+
+/// Reads a thesis config file (4.2.2) into `params`; problems go to `errors`, all of
+/// them in one pass.
+void read_config_file(const std::string& path, ParamSet& params, std::vector<Diagnostic>& errors);
+
+/// Applies one `key=value[,value...]` override from --set.
+void apply_override(const std::string& assignment, ParamSet& params, std::vector<Diagnostic>& errors);
+
+/// Throws Error(config) with every diagnostic, one per line, if there are any.
+void throw_if_errors(const std::vector<Diagnostic>& errors);
+
+}  // namespace inkplay::config

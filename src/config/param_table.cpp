@@ -1,0 +1,296 @@
+#include "config/param_table.h"
+
+#include <OpenImageIO/strutil.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+
+namespace inkplay::config {
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+Range closed(double lo, double hi, std::string why = {}) { return {lo, hi, false, false, std::move(why)}; }
+Range open(double lo, double hi, std::string why = {}) { return {lo, hi, true, true, std::move(why)}; }
+Range above(double lo, std::string why = {}) { return {lo, inf, true, false, std::move(why)}; }
+Range at_least(double lo, std::string why = {}) { return {lo, inf, false, false, std::move(why)}; }
+
+ParamDef real(std::string name, std::string def, Range range, std::string group, std::string desc,
+              std::string why = {}, int arity = 1)
+{
+    return {std::move(name), ParamType::real, arity, std::move(def), std::move(range), {},
+            std::move(group), std::move(desc), std::move(why)};
+}
+ParamDef integer(std::string name, std::string def, Range range, std::string group, std::string desc,
+                 std::string why = {}, int arity = 1)
+{
+    return {std::move(name), ParamType::integer, arity, std::move(def), std::move(range), {},
+            std::move(group), std::move(desc), std::move(why)};
+}
+ParamDef boolean(std::string name, std::string def, std::string group, std::string desc)
+{
+    return {std::move(name), ParamType::boolean, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}};
+}
+ParamDef text(std::string name, std::string def, std::string group, std::string desc)
+{
+    return {std::move(name), ParamType::text, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}};
+}
+ParamDef choice(std::string name, std::string def, std::vector<std::string> choices, std::string group,
+                std::string desc)
+{
+    return {std::move(name), ParamType::choice, 1, std::move(def), {}, std::move(choices),
+            std::move(group), std::move(desc), {}};
+}
+
+std::vector<ParamDef> make_table()
+{
+    const std::string io = "Input and output", alpha = "Alpha (thesis 4.3.1)",
+                      colour = "Colour (OpenColorIO)", paper = "Paper (thesis 4.4)",
+                      flow = "Flow (thesis 3, 4.4)", pig = "Pigment (thesis 4.4.7, MoXi)",
+                      fix = "Fixture (thesis 4.3.3, MoXi)", run = "Run";
+    return {
+        // --- Input and output (thesis 4.2.1) ---
+        text("tiff_in", "", io, "input image, or the first image of a sequence (.tif, .tiff, .exr)"),
+        text("tiff_out", "image_%04d.tif", io,
+             "output pattern when no -o is given; every step is saved, numbered from 0"),
+        choice("compression", "auto",
+               {"auto", "none", "lzw", "zip", "jpeg", "zips", "piz", "dwaa", "dwab", "rle"}, io,
+               "TIFF: none lzw zip jpeg; EXR: none zip zips piz dwaa dwab rle; auto = none for TIFF, zip for EXR"),
+        choice("outputDataType", "auto", {"auto", "uint8", "uint16", "half", "float"}, io,
+               "pixel type written; auto = uint8 for TIFF (thesis), half for EXR"),
+        text("inputLayer", "", io, "EXR layer to read the colour from (e.g. diffuse: diffuse.R ... diffuse.A)"),
+        integer("inputPart", "0", at_least(0), io, "part (subimage) of a multi-part EXR to read"),
+        // --- Alpha ---
+        boolean("alphaFromImage", "false", alpha, "make alpha from the colour: black is transparent (alpha = max(R, G, B))"),
+        integer("maskingColourRGB", "", closed(0, 255, "8-bit RGB values"), alpha,
+                "8-bit RGB colour that is transparent (unset: off)", {}, 3),
+        boolean("invertAlpha", "false", alpha, "invert the existing or created alpha"),
+        // --- Colour ---
+        text("inputColorSpace", "", colour, "colour space of the input frames (empty: the OCIO config's file rules)"),
+        text("outputColorSpace", "", colour, "colour space of the output frames (empty: the OCIO config's file rules)"),
+        // --- Paper ---
+        text("grainTexture", "graintexture.tif", paper,
+             "scanned paper grain, tiled when smaller than the frame; missing: blank paper and a warning"),
+        text("alumTexture", "alumtexture.tif", paper, "alum texture: generated from seed and saved here, reused when present"),
+        text("pinningTexture", "pinningtexture.tif", paper, "pinning texture: generated from seed and saved here, reused when present"),
+        integer("seed", "1", at_least(0), paper, "seed of the generated alum and pinning textures"),
+        real("alumDensity", "0.02", closed(0, 1), paper, "fraction of sites that centre an alum dot",
+             "sparse dots: speckles of blocking that break up the flow without walling it"),
+        real("pinningDensity", "0.35", closed(0, 1), paper, "chance that a cell holds a pinning line segment",
+             "enough segments that every front meets a few within its width"),
+        real("pinningLength", "6", closed(1, 64), paper, "length of the pinning line segments, in sites",
+             "a few sites: the size of the toes seen in MoXi Fig. 5"),
+        // --- Flow ---
+        real("omega", "1.3", open(0, 2, "LBGK relaxation is stable only inside (0, 2); viscosity (1/omega - 1/2)/3"),
+             flow, "LBGK relaxation (thesis eq. 1): 0.5 viscous, 1.5 fluent",
+             "between MoXi's normal 0.5 and fluent 1.5: ink that runs, still stable at wet/dry fronts"),
+        real("rho0", "1", above(0, "the reference density divides the momentum"), flow,
+             "reference water density of the incompressible LBE (thesis eq. 2)"),
+        real("alpha", "0.3", above(0, "psi = smoothstep(0, alpha, rho) needs alpha > 0"), flow,
+             "advection reduction psi = smoothstep(0, alpha, rho) (thesis eq. 12); published 0.2 .. 0.5"),
+        real("speedScale", "1.85", closed(0.1, 4, "thesis 5.1: values above 1.85-2 leave gaps"), flow,
+             "thesis 5.1: pigment velocity = speedScale x lattice velocity",
+             "the thesis' own example (Fig. 5): pigment keeps up with the water, no gaps yet"),
+        real("initialVelocity", "0, 0", closed(-4, 4, "in pigment sites per step; the lattice clamps at 0.15 x speedScale"),
+             flow, "velocity imposed on the sites a frame deposits on (x, y; y grows downwards)", {}, 2),
+        real("k1", "0", closed(-1, 10), flow, "blocking kappa = k1 + k2 G + k3 A + k4 g + k5 h (thesis eq. 10)",
+             "no blocking of its own: blank paper lets water run freely; the textures do the blocking"),
+        real("k2", "0.25", closed(-10, 10), flow, "blocking weight of the paper grain G",
+             "the grain's contrast must show as flow channels: the feathery pattern"),
+        real("k3", "0.4", closed(-10, 10), flow, "blocking weight of the alum A",
+             "alum dots block about half of a link"),
+        real("k4", "0.3", closed(-10, 10), flow, "blocking weight of the flow glue g",
+             "glue thickens ink: with glueAmount 0.3 it adds about 0.09"),
+        real("k5", "0.05", closed(-10, 10), flow, "blocking weight of the fixed constituents h",
+             "settled pigment clogs the fibres a little"),
+        real("pinningKappa", "10", at_least(1, "a pinning site must block its links fully"), flow,
+             "kappa of a pinning site (thesis 4.4.6); links are clamped to 1",
+             "any value >= 2 blocks every link whatever the neighbour; 10 leaves margin"),
+        real("q1", "0.12", at_least(0), flow, "pinning threshold sigma = q1 + q2 h + q3 lerp(G, P, smoothstep(0, theta, g))",
+             "fronts stop once the water behind them is this thin: with waterAmount 2.5 a stroke spreads by about its own width"),
+        real("q2", "0", at_least(0), flow, "pinning weight of the fixed constituents h (published: 0)"),
+        real("q3", "0.3", at_least(0), flow, "pinning weight of the grain/pinning texture (published 0 for smooth fronts)",
+             "toes need the pinning texture to vary sigma by more than q1"),
+        real("theta", "0.15", above(0), flow, "glue concentration at which sigma follows the pinning texture alone",
+             "glueAmount 0.3 is above it: gluey ink makes toes"),
+        real("epsilonS", "0.001", closed(0, 0.1, "evaporation per step; published 0 .. 0.005"), flow,
+             "surface evaporation: water each wet site loses per step (published 0 .. 0.005)",
+             "a stroke dries in a few hundred steps, so fixture and darkening complete in a short shot"),
+        real("epsilonB", "0.2", closed(0, 1, "a fraction of the bounced water"), flow,
+             "boundary evaporation: fraction of water bounced by a pinning site that is lost (published 5e-5)",
+             "MoXi's 5e-5 darkens over thousands of passes; the demo dries in 300 steps, where 0.2 shows the dark rim"),
+        // --- Pigment ---
+        real("pfBackDistribution", "2.5", closed(0, 8), pig, "thesis: scale of the back-trace distance of pigment advection"),
+        real("gamma", "0.1", closed(0, 1), pig, "hindrance in fast flow: pf = lerp(pf*, pf, gamma*)",
+             "pigment follows moving water almost fully: it reaches the front, where it darkens"),
+        real("varsigma", "0.01", above(0), pig, "speed at which hindrance reaches gamma",
+             "only nearly still water (below 0.01 sites per step) holds its pigment back: light fringe"),
+        // --- Fixture ---
+        real("eta", "0.002", closed(0, 1), fix, "least fraction of flow pigment that settles per step",
+             "a slow constant settling, so still water stains too"),
+        real("mu", "0.15", closed(0, 1), fix, "water depth below which settling speeds up",
+             "pigment settles in the thin water near the edges first"),
+        real("xi", "1", closed(0, 100), fix, "how much glue raises mu (faster settling with glue)",
+             "gluey ink (0.3) settles in water up to 0.45 deep"),
+        // --- Surface ---
+        real("pi", "1", above(0), flow, "capacity of the paper fibres (thesis eq. 7); published 1"),
+        real("lambda", "0.5", above(0, "receptivity divides by lambda; published 0.3 .. 1"), flow,
+             "receptivity: a deposit is masked by max(1 - rho/lambda, baseMask)", "mid of the published 0.3 .. 1"),
+        real("baseMask", "0.1", closed(0, 1), flow, "receptivity of soaked paper (published 0.1)"),
+        real("waterAmount", "2.5", closed(0, 10), flow, "water a fully opaque input pixel deposits",
+             "more than the fibres hold (pi = 1): the surface keeps a reservoir that feeds the flow, like a loaded brush"),
+        real("glueAmount", "0.3", closed(0, 1), flow, "glue concentration of the deposited water",
+             "twice theta: ink with binder (thesis 2.1), so fronts follow the pinning texture: toes"),
+        // --- Run ---
+        integer("simStepExit", "0", at_least(0), run,
+                "steps to run; 0: through the last input frame, or 200 for a single image"),
+        integer("stepsPerFrame", "1", closed(1, 100000), run, "simulation steps per output frame"),
+    };
+}
+
+bool parse_double(const std::string& s, double& out)
+{
+    if (s.empty())
+        return false;
+    char* end = nullptr;
+    out = std::strtod(s.c_str(), &end);
+    return end && *end == '\0' && std::isfinite(out);
+}
+
+bool parse_bool(const std::string& s, bool& out)
+{
+    const std::string v = OIIO::Strutil::lower(s);
+    if (v == "1" || v == "true" || v == "yes" || v == "on") return out = true, true;
+    if (v == "0" || v == "false" || v == "no" || v == "off") return out = false, true;
+    return false;
+}
+
+std::string format_number(double v)
+{
+    return OIIO::Strutil::fmt::format("{:g}", v);
+}
+
+}  // namespace
+
+const std::vector<ParamDef>& param_table()
+{
+    static const std::vector<ParamDef> table = make_table();
+    return table;
+}
+
+std::string normalize_key(std::string_view key)
+{
+    std::string out;
+    for (char c : key)
+        if (c != ' ' && c != '\t' && c != '_')
+            out += char(std::tolower((unsigned char)c));
+    return out;
+}
+
+const ParamDef* find_param(std::string_view key)
+{
+    const std::string k = normalize_key(key);
+    for (const ParamDef& def : param_table())
+        if (normalize_key(def.name) == k)
+            return &def;
+    return nullptr;
+}
+
+std::optional<std::string> suggest_param(std::string_view key)
+{
+    const std::string k = normalize_key(key);
+    const ParamDef* best = nullptr;
+    size_t best_distance = 0;
+    for (const ParamDef& def : param_table()) {
+        const size_t d = OIIO::Strutil::edit_distance(k, normalize_key(def.name));
+        if (!best || d < best_distance)
+            best = &def, best_distance = d;
+    }
+    // Close enough to be a typo: a third of the name, at least two edits.
+    if (best && best_distance <= std::max<size_t>(2, k.size() / 3))
+        return best->name;
+    return std::nullopt;
+}
+
+std::string describe_range(const ParamDef& def)
+{
+    if (def.type == ParamType::choice)
+        return OIIO::Strutil::join(def.choices, "|");
+    if (def.type == ParamType::boolean)
+        return "true|false";
+    if (def.type == ParamType::text)
+        return "";
+    const Range& r = def.range;
+    const bool has_min = std::isfinite(r.min), has_max = std::isfinite(r.max);
+    if (has_min && has_max)
+        return std::string(r.min_open ? "(" : "[") + format_number(r.min) + ", " + format_number(r.max)
+               + (r.max_open ? ")" : "]");
+    if (has_min)
+        return (r.min_open ? "> " : ">= ") + format_number(r.min);
+    if (has_max)
+        return (r.max_open ? "< " : "<= ") + format_number(r.max);
+    return "any";
+}
+
+std::string describe_syntax(const ParamDef& def)
+{
+    const char* type = "";
+    switch (def.type) {
+    case ParamType::real: type = "<real>"; break;
+    case ParamType::integer: type = "<integer>"; break;
+    case ParamType::boolean: type = "<true|false>"; break;
+    case ParamType::text: type = "<text>"; break;
+    case ParamType::choice: type = "<choice>"; break;
+    }
+    std::string s = def.name;
+    for (int i = 0; i < def.arity; ++i)
+        s += std::string(", ") + type;
+    return s;
+}
+
+std::optional<std::string> validate(const ParamDef& def, const std::vector<std::string>& values)
+{
+    using OIIO::Strutil::fmt::format;
+    if ((int)values.size() != def.arity)
+        return format("expected {} value{}, found {}", def.arity, def.arity == 1 ? "" : "s", values.size());
+    for (const std::string& v : values) {
+        switch (def.type) {
+        case ParamType::text:
+            break;
+        case ParamType::choice: {
+            const std::string lv = OIIO::Strutil::lower(v);
+            bool known = false;
+            for (const auto& c : def.choices)
+                known |= (c == lv);
+            if (!known)
+                return format("'{}' is not one of {}", v, describe_range(def));
+            break;
+        }
+        case ParamType::boolean: {
+            bool b;
+            if (!parse_bool(v, b))
+                return format("'{}' is not a boolean (true, false, yes, no, on, off, 1, 0)", v);
+            break;
+        }
+        case ParamType::real:
+        case ParamType::integer: {
+            double d;
+            if (!parse_double(v, d))
+                return format("'{}' is not a number", v);
+            if (def.type == ParamType::integer && d != std::floor(d))
+                return format("'{}' is not a whole number", v);
+            const Range& r = def.range;
+            const bool low = r.min_open ? !(d > r.min) : !(d >= r.min);
+            const bool high = r.max_open ? !(d < r.max) : !(d <= r.max);
+            if (low || high)
+                return format("{} is outside {}{}", v, describe_range(def), r.why.empty() ? "" : ": " + r.why);
+            break;
+        }
+        }
+    }
+    return std::nullopt;
+}
+
+}  // namespace inkplay::config

@@ -1,0 +1,38 @@
+#pragma once
+/// \file frame_reader.h
+/// Reads one input frame (EXR or TIFF, any layout OIIO reads) into float planes at
+/// display-window size, with unpremultiplied colour.
+
+#include "sim/plane.h"
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace inkplay::io {
+
+struct ReadOptions {
+    std::string layer;  ///< EXR layer holding the colour ("diffuse" -> diffuse.R ...), "" = R G B A
+    int part = 0;       ///< EXR part (OIIO subimage)
+};
+
+struct RawFrame {
+    int width = 0, height = 0;   ///< the display window
+    std::array<sim::Plane, 3> rgb;  ///< unpremultiplied, in the file's colour space
+    std::optional<sim::Plane> alpha;
+    std::optional<sim::Plane> water;  ///< a `water` channel, when the file has one
+    std::optional<sim::Plane> glue;   ///< a `glue` channel, when the file has one
+};
+
+/// Largest frame accepted, per side and in total: a header beyond these is corrupt
+/// or hostile, and allocating for it would take the machine down.
+constexpr int kMaxFrameSide = 32768;
+constexpr long long kMaxFramePixels = 1ll << 28;
+
+/// Throws Error(input_missing) or Error(input_corrupt), naming the file and the cause.
+RawFrame read_frame(const std::string& path, const ReadOptions& options = {});
+
+/// Reads the first channel (or the luminance of RGB) of an image, e.g. a texture.
+sim::Plane read_gray(const std::string& path);
+
+}  // namespace inkplay::io

@@ -1,0 +1,148 @@
+#include "io/frame_writer.h"
+
+#include "common/error.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace inkplay::io {
+
+using OIIO::Strutil::fmt::format;
+namespace fs = OIIO::Filesystem;
+
+FileFormat format_of(const std::string& path)
+{
+    const std::string ext = OIIO::Strutil::lower(fs::extension(path));
+    if (ext == ".tif" || ext == ".tiff")
+        return FileFormat::tiff;
+    if (ext == ".exr")
+        return FileFormat::exr;
+    return FileFormat::other;
+}
+
+std::string resolve_compression(const std::string& requested, const std::string& path)
+{
+    const FileFormat f = format_of(path);
+    if (requested == "auto")
+        return f == FileFormat::exr ? "zip" : "none";
+    static const std::vector<std::string> tiff = {"none", "lzw", "zip", "jpeg"};
+    static const std::vector<std::string> exr = {"none", "zip", "zips", "piz", "dwaa", "dwab", "rle"};
+    const auto& known = f == FileFormat::exr ? exr : tiff;
+    if (f == FileFormat::other)
+        return requested;
+    if (std::find(known.begin(), known.end(), requested) == known.end())
+        throw Error(ErrorKind::config, format("compression '{}' is not available for {} (use one of: {})", requested,
+                                              path, OIIO::Strutil::join(known, ", ")));
+    return requested;
+}
+
+std::string resolve_data_type(const std::string& requested, const std::string& path)
+{
+    const FileFormat f = format_of(path);
+    if (requested == "auto")
+        return f == FileFormat::exr ? "half" : "uint8";
+    if (f == FileFormat::exr && (requested == "uint8" || requested == "uint16"))
+        throw Error(ErrorKind::config, "outputDataType '" + requested + "' is not available for EXR " + path
+                                           + " (use half or float)");
+    return requested;
+}
+
+std::string temp_name_for(const std::string& path)
+{
+    const std::string dir = fs::parent_path(path);
+    return (dir.empty() ? std::string() : dir + "/") + "." + fs::filename(path) + ".inkplay-"
+           + std::to_string(::getpid()) + ".tmp";
+}
+
+namespace {
+
+OIIO::TypeDesc type_of(const std::string& name)
+{
+    if (name == "uint8") return OIIO::TypeDesc::UINT8;
+    if (name == "uint16") return OIIO::TypeDesc::UINT16;
+    if (name == "half") return OIIO::TypeDesc::HALF;
+    return OIIO::TypeDesc::FLOAT;
+}
+
+/// Flushes the file's data to the device: a full disk shows up here at the latest.
+bool sync_file(const std::string& path, std::string& why)
+{
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0 || ::fsync(fd) != 0) {
+        why = std::strerror(errno);
+        if (fd >= 0)
+            ::close(fd);
+        return false;
+    }
+    ::close(fd);
+    return true;
+}
+
+}  // namespace
+
+void write_frame_atomic(const std::string& path, const std::vector<OutputChannel>& channels,
+                        const WriteOptions& options)
+{
+    if (channels.empty())
+        throw Error(ErrorKind::internal, "no channels to write to " + path);
+    const int w = channels[0].plane->width(), h = channels[0].plane->height();
+    const int nch = int(channels.size());
+    OIIO::ImageSpec spec(w, h, nch, type_of(options.data_type));
+    spec.channelnames.clear();
+    for (const auto& c : channels)
+        spec.channelnames.push_back(c.name);
+    spec.alpha_channel = -1;
+    for (int c = 0; c < nch; ++c)
+        if (channels[c].name == "A")
+            spec.alpha_channel = c;
+    spec.attribute("compression", options.compression);
+    if (options.unassociated_alpha)
+        spec.attribute("oiio:UnassociatedAlpha", 1);
+    // OIIO 2.4 with libtiff 4.5 reports a failed (empty) Exif directory on every
+    // TIFF close; we write no Exif, so we ask for none and keep close() errors fatal.
+    spec.attribute("tiff:write_exif", 0);
+    for (const auto& [key, value] : options.metadata)
+        spec.attribute(key, value);
+
+    std::vector<float> pixels((size_t)w * h * nch);
+    for (int y = 0; y < h; ++y)
+        for (int c = 0; c < nch; ++c) {
+            const float* row = channels[c].plane->row(y);
+            for (int x = 0; x < w; ++x)
+                pixels[((size_t)y * w + x) * nch + c] = row[x];
+        }
+
+    const std::string tmp = temp_name_for(path);
+    auto fail = [&](const std::string& why) {
+        std::remove(tmp.c_str());
+        throw Error(ErrorKind::output, path + ": cannot write: " + why);
+    };
+    auto out = OIIO::ImageOutput::create(path);
+    if (!out)
+        fail("no image format for this file name (" + OIIO::geterror() + ")");
+    if (!out->open(tmp, spec)) {
+        const std::string why = out->geterror();
+        fail(why.empty() ? std::strerror(errno) : why);
+    }
+    const bool wrote = out->write_image(OIIO::TypeFloat, pixels.data());
+    std::string why = out->geterror();
+    const bool closed = out->close();
+    if (why.empty())
+        why = out->geterror();
+    if (!wrote || !closed || !why.empty())
+        fail(why.empty() ? "write failed (disk full?)" : why);
+    if (!sync_file(tmp, why))
+        fail(why);
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+        fail(std::strerror(errno));
+}
+
+}  // namespace inkplay::io

@@ -1,0 +1,42 @@
+#pragma once
+/// \file frame_writer.h
+/// Writes a frame so that no partial file ever stands under its final name: a temp
+/// file in the target folder, fsync, then rename.
+
+#include "sim/plane.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace inkplay::io {
+
+struct OutputChannel {
+    std::string name;         ///< "R", "A", "water.Y", "velocity.x" ...
+    const sim::Plane* plane;
+};
+
+struct WriteOptions {
+    std::string compression = "none";  ///< validated with resolve_compression()
+    std::string data_type = "float";   ///< uint8 uint16 half float
+    bool unassociated_alpha = false;   ///< TIFF: colour is not premultiplied
+    std::vector<std::pair<std::string, std::string>> metadata;  ///< string attributes
+};
+
+enum class FileFormat { tiff, exr, other };
+FileFormat format_of(const std::string& path);
+
+/// The compression to write `path` with; "auto" gives none for TIFF (thesis) and
+/// zip for EXR. A name the format does not know is an Error(config), never zip.
+std::string resolve_compression(const std::string& requested, const std::string& path);
+/// The pixel type; "auto" gives uint8 for TIFF (thesis) and half for EXR.
+std::string resolve_data_type(const std::string& requested, const std::string& path);
+
+/// Throws Error(output) naming the file and the cause; the temp file is removed.
+void write_frame_atomic(const std::string& path, const std::vector<OutputChannel>& channels,
+                        const WriteOptions& options);
+
+/// The temp name write_frame_atomic uses for `path` (a dot file in the same folder).
+std::string temp_name_for(const std::string& path);
+
+}  // namespace inkplay::io

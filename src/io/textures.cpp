@@ -1,0 +1,61 @@
+#include "io/textures.h"
+
+#include "common/error.h"
+#include "io/frame_reader.h"
+#include "io/frame_writer.h"
+#include "sim/paper.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+namespace inkplay::io {
+
+namespace fs = OIIO::Filesystem;
+
+namespace {
+// ImageDescription: a standard TIFF tag that survives every tool (custom tags do not).
+constexpr const char* kRecipeAttribute = "ImageDescription";
+
+std::string stored_recipe(const std::string& path)
+{
+    auto in = OIIO::ImageInput::open(path);
+    if (!in)
+        return {};
+    return in->spec().get_string_attribute(kRecipeAttribute);
+}
+}  // namespace
+
+sim::Plane load_grain(const std::string& path, int width, int height, std::vector<std::string>& warnings)
+{
+    if (path.empty() || !fs::exists(path)) {
+        warnings.push_back("grain texture " + (path.empty() ? std::string("(none)") : path)
+                           + " not found: using blank (white) paper");
+        sim::Plane blank(width, height);
+        blank.fill(1.f);
+        return blank;
+    }
+    return sim::tile_texture(read_gray(path), width, height);
+}
+
+sim::Plane load_or_generate(const std::string& path, int width, int height, const std::string& recipe,
+                            const std::function<sim::Plane()>& generate, std::vector<std::string>& warnings,
+                            std::vector<std::string>& notes)
+{
+    if (fs::exists(path)) {
+        const std::string made_with = stored_recipe(path);
+        if (made_with != recipe)
+            warnings.push_back(path + " was made with " + (made_with.empty() ? "unknown settings" : made_with)
+                               + ", not " + recipe + ": using it as it is (delete it to regenerate)");
+        return sim::tile_texture(read_gray(path), width, height);
+    }
+    sim::Plane texture = generate();
+    WriteOptions options;
+    options.compression = "zip";
+    options.data_type = "float";  // exact: the next run reads back the same bits
+    options.metadata = {{kRecipeAttribute, recipe}};
+    write_frame_atomic(path, {{"Y", &texture}}, options);
+    notes.push_back("generated " + path + " (" + recipe + ")");
+    return texture;
+}
+
+}  // namespace inkplay::io

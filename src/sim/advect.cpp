@@ -1,0 +1,88 @@
+#include "sim/math.h"
+#include "sim/phases.h"
+
+#include <cmath>
+
+namespace inkplay::sim {
+
+namespace {
+
+/// Eq. 15 with correct bilinear weights (the thesis' lerp order swaps the vertical
+/// weight). Returns false when the sample point lies within half a cell of a dry
+/// site: then the site keeps its own pigment so none leaks in from outside the
+/// wet area. Dry corners further away are left out and the weights renormalised.
+bool back_trace(const State& st, float bx, float by, int c, float& out)
+{
+    const int width = st.width(), height = st.height();
+    const int x0 = (int)std::floor(bx), y0 = (int)std::floor(by);
+    const float tx = bx - float(x0), ty = by - float(y0);
+    float sum = 0.f, weight = 0.f;
+    for (int j = 0; j < 4; ++j) {
+        const int cx = x0 + (j & 1), cy = y0 + (j >> 1);
+        const float wx = (j & 1) ? tx : 1.f - tx;
+        const float wy = (j >> 1) ? ty : 1.f - ty;
+        const float wgt = wx * wy;
+        const bool wet = cx >= 0 && cy >= 0 && cx < width && cy < height && st.rho.row(cy)[cx] > 0.f;
+        if (!wet) {
+            if (std::fabs(bx - float(cx)) < 0.5f && std::fabs(by - float(cy)) < 0.5f)
+                return false;
+            continue;
+        }
+        sum += wgt * st.pf[c].row(cy)[cx];
+        weight += wgt;
+    }
+    if (!(weight > 0.f))
+        return false;
+    out = sum / weight;
+    return true;
+}
+
+}  // namespace
+
+void advect(const State& st, const InkParams& p, Scratch& scratch, Rows rows)
+{
+    const int width = st.width(), height = st.height(), nc = st.channels.count();
+    for (int y = rows.y0; y < rows.y1; ++y) {
+        const float* rho = st.rho.row(y);
+        const float* rho_prev = st.rho_prev.row(y);
+        const float* ux = st.ux.row(y);
+        const float* uy = st.uy.row(y);
+        for (int x = 0; x < width; ++x) {
+            if (!(rho[x] > 0.f)) {
+                for (int c = 0; c < nc; ++c)
+                    scratch.pf[c].row(y)[x] = st.pf[c].row(y)[x];
+                continue;
+            }
+            if (!(rho_prev[x] > 0.f)) {
+                // Eq. 14: a site that became wet this step takes the pigment of the
+                // water that streamed in, weighted by its distributions. f_0 brought
+                // nothing, which lightens the new front (the light fringe).
+                for (int c = 0; c < nc; ++c) {
+                    float sum = 0.f;
+                    for (int i = 1; i < d2q9::q; ++i) {
+                        const int sx = x - d2q9::ex[i], sy = y - d2q9::ey[i];
+                        if (sx >= 0 && sy >= 0 && sx < width && sy < height)
+                            sum += st.f[i].row(y)[x] * st.pf[c].row(sy)[sx];
+                    }
+                    scratch.pf[c].row(y)[x] = clampf(sum / rho[x], 0.f, 1.f);
+                }
+                continue;
+            }
+            // Eq. 15, the thesis' pfBackDistribution stretching the trace.
+            const float bx = float(x) - p.pf_back_distribution * ux[x];
+            const float by = float(y) - p.pf_back_distribution * uy[x];
+            // MoXi's hindrance: in slow flow the pigment lags behind the water.
+            const float speed = std::sqrt(ux[x] * ux[x] + uy[x] * uy[x]);
+            const float hinder = lerpf(1.f, p.gamma, smoothstep(0.f, p.varsigma, speed));
+            for (int c = 0; c < nc; ++c) {
+                const float own = st.pf[c].row(y)[x];
+                float traced = own;
+                if (!back_trace(st, bx, by, c, traced))
+                    traced = own;
+                scratch.pf[c].row(y)[x] = lerpf(traced, own, hinder);
+            }
+        }
+    }
+}
+
+}  // namespace inkplay::sim

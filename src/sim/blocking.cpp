@@ -1,0 +1,53 @@
+#include "sim/math.h"
+#include "sim/phases.h"
+
+#include <algorithm>
+
+namespace inkplay::sim {
+
+void blocking(State& st, const InkParams& p, Rows rows)
+{
+    const int width = st.width(), height = st.height();
+    const int glue = st.channels.glue();
+    const float sqrt2 = 1.41421356f;
+    auto rho_at = [&](int x, int y) {
+        return (x < 0 || y < 0 || x >= width || y >= height) ? 0.f : st.rho.row(y)[x];
+    };
+    for (int y = rows.y0; y < rows.y1; ++y) {
+        const float* rho = st.rho.row(y);
+        const float* G = st.grain.row(y);
+        const float* A = st.alum.row(y);
+        const float* P = st.pinning.row(y);
+        const float* h = st.h.row(y);
+        const float* g = st.pf[glue].row(y);
+        float* kappa = st.kappa.row(y);
+        std::uint8_t* pinned = st.pinned.row(y);
+        for (int x = 0; x < width; ++x) {
+            bool pin = false;
+            if (!(rho[x] > 0.f)) {
+                // Eq. 13. A dry site has no glue of its own: the glue that decides its
+                // pinning is that of the water arriving, the most glue of its wet
+                // neighbours (MoXi leaves this open).
+                float arriving_glue = 0.f;
+                for (int i = 1; i < d2q9::q; ++i) {
+                    const int nx = x + d2q9::ex[i], ny = y + d2q9::ey[i];
+                    if (rho_at(nx, ny) > 0.f)
+                        arriving_glue = std::max(arriving_glue, st.pf[glue].row(ny)[nx]);
+                }
+                const float sigma = p.q[0] + p.q[1] * h[x]
+                                    + p.q[2] * lerpf(G[x], P[x], smoothstep(0.f, p.theta, arriving_glue));
+                pin = true;
+                for (int i = 1; i < d2q9::q && pin; ++i) {
+                    const float limit = i <= 4 ? sigma : sqrt2 * sigma;
+                    pin = rho_at(x + d2q9::ex[i], y + d2q9::ey[i]) < limit;
+                }
+            }
+            pinned[x] = pin;
+            // Eq. 10; a pinning site blocks all its links (thesis 4.4.6).
+            kappa[x] = pin ? p.pinning_kappa
+                           : p.k[0] + p.k[1] * G[x] + p.k[2] * A[x] + p.k[3] * g[x] + p.k[4] * h[x];
+        }
+    }
+}
+
+}  // namespace inkplay::sim

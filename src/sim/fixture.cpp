@@ -1,0 +1,43 @@
+#include "sim/math.h"
+#include "sim/phases.h"
+
+#include <algorithm>
+
+namespace inkplay::sim {
+
+void fixture(State& st, const InkParams& p, Rows rows)
+{
+    const int width = st.width(), nc = st.channels.count();
+    const int glue = st.channels.glue(), alpha = st.channels.alpha();
+    for (int y = rows.y0; y < rows.y1; ++y) {
+        const float* rho = st.rho.row(y);
+        const float* rho_prev = st.rho_prev.row(y);
+        float* h = st.h.row(y);
+        for (int x = 0; x < width; ++x) {
+            if (!(rho_prev[x] > 0.f) && !(rho[x] > 0.f))
+                continue;  // never wet this step: nothing in the flow layer
+            // MoXi's fixture procedure: the fraction of water that left this step...
+            const float loss = std::max(rho_prev[x] - rho[x], 0.f);
+            float F = rho_prev[x] > 0.f ? loss / rho_prev[x] : 0.f;
+            // ...settles its pigment, faster in shallow water and with more glue...
+            const float mu_star = clampf(p.mu + p.xi * st.pf[glue].row(y)[x], 0.f, 1.f);
+            F = std::max(F * (1.f - smoothstep(0.f, mu_star, rho[x])), p.eta);
+            // ...and everything once the site is dry.
+            if (!(rho[x] > 0.f))
+                F = 1.f;
+            F = std::min(F, 1.f);
+            float fixed = 0.f;
+            for (int c = 0; c < nc; ++c) {
+                float& pf = st.pf[c].row(y)[x];
+                const float moved = F * pf;
+                st.px[c].row(y)[x] += moved;
+                pf -= moved;
+                if (c != alpha)
+                    fixed += moved;  // h counts matter (pigment, glue), not coverage
+            }
+            h[x] += fixed;
+        }
+    }
+}
+
+}  // namespace inkplay::sim

@@ -1,0 +1,53 @@
+#include "sim/math.h"
+#include "sim/phases.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace inkplay::sim {
+
+void macroscopic(State& st, const InkParams& p, WaterLedger& ledger,
+                 std::vector<Divergence>& divergence, Rows rows)
+{
+    const int width = st.width();
+    for (int y = rows.y0; y < rows.y1; ++y) {
+        double evaporated = 0.0;
+        Divergence first;
+        for (int x = 0; x < width; ++x) {
+            float rho = 0.f, mx = 0.f, my = 0.f;
+            for (int i = 0; i < d2q9::q; ++i) {  // eq. 3 and 4
+                const float fi = st.f[i].row(y)[x];
+                rho += fi;
+                mx += float(d2q9::ex[i]) * fi;
+                my += float(d2q9::ey[i]) * fi;
+            }
+            float ux = mx / p.rho0, uy = my / p.rho0;
+            const float speed = std::sqrt(ux * ux + uy * uy);
+            // Guard: NaN and infinity fail every comparison, so test for "not good".
+            if (!first.found && !(rho >= kNegativeDensityTolerance && speed <= kDivergedLatticeSpeed)) {
+                first = {true, x, y, rho, speed};
+            }
+            if (rho > 0.f && p.epsilon_s > 0.f) {
+                // Surface evaporation, never below zero; every f_i shrinks alike, so the
+                // velocity is unchanged.
+                const float after = std::max(rho - p.epsilon_s, 0.f);
+                const float keep = after / rho;
+                for (int i = 0; i < d2q9::q; ++i)
+                    st.f[i].row(y)[x] *= keep;
+                evaporated += double(rho) - double(after);
+                rho = after;
+                if (after == 0.f)
+                    ux = uy = 0.f;
+            }
+            // Thesis 5.1: the lattice velocity is clamped, the stored one is scaled.
+            clamp_speed(ux, uy, kMaxLatticeSpeed);
+            st.rho.row(y)[x] = rho;
+            st.ux.row(y)[x] = p.speed_scale * ux;
+            st.uy.row(y)[x] = p.speed_scale * uy;
+        }
+        ledger.surface[y] = evaporated;
+        divergence[y] = first;
+    }
+}
+
+}  // namespace inkplay::sim

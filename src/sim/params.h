@@ -1,0 +1,38 @@
+#pragma once
+/// \file params.h
+/// The model parameters the kernels read, in lattice units. The defaults, ranges and
+/// reasons live in the one parameter table (config/param_table.cpp); this struct only
+/// carries the resolved values into sim/, which knows no config files.
+
+namespace inkplay::sim {
+
+struct InkParams {
+    // Flow (thesis eq. 1-4, 11-12)
+    float omega = 0;       ///< LBGK relaxation; viscosity nu = (1/omega - 1/2)/3
+    float rho0 = 0;        ///< reference density of the incompressible LBE
+    float alpha = 0;       ///< psi = smoothstep(0, alpha, rho)
+    float speed_scale = 0; ///< thesis 5.1: stored velocity = speed_scale * lattice velocity
+    // Surface and seeping (thesis eq. 7-8, 4.3.1)
+    float pi = 0;          ///< fibre capacity
+    float lambda = 0;      ///< receptivity max(1 - rho/lambda, base_mask)
+    float base_mask = 0;
+    float initial_velocity[2] = {0, 0}; ///< imposed on deposited sites (scaled units)
+    // Blocking and pinning (thesis eq. 9, 10, 13)
+    float k[5] = {0, 0, 0, 0, 0};       ///< kappa = k1 + k2 G + k3 A + k4 g + k5 h
+    float pinning_kappa = 0;
+    float q[3] = {0, 0, 0};             ///< sigma = q1 + q2 h + q3 lerp(G, P, ...)
+    float theta = 0;
+    // Evaporation
+    float epsilon_s = 0;   ///< surface evaporation per step from each wet site
+    float epsilon_b = 0;   ///< fraction lost by distributions bounced at pinning sites
+    // Pigment advection (thesis eq. 14-15, MoXi hindrance)
+    float pf_back_distribution = 0;
+    float gamma = 0;
+    float varsigma = 0;
+    // Fixture (MoXi)
+    float eta = 0;
+    float mu = 0;
+    float xi = 0;
+};
+
+}  // namespace inkplay::sim

@@ -1,0 +1,88 @@
+#pragma once
+/// \file phases.h
+/// The phases of one step (model.md "One simulation step, in order"). Each is a
+/// function over a band of rows [y0, y1) that reads planes of the step before and
+/// writes its own planes only, so any split of the rows over threads gives the same
+/// bits. Simulation::step() runs them in order.
+
+#include "sim/params.h"
+#include "sim/stamp.h"
+#include "sim/state.h"
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace inkplay::sim {
+
+struct Rows {
+    int y0, y1;
+};
+
+/// Double buffers the pull phases write into before they are swapped in.
+struct Scratch {
+    std::array<Plane, d2q9::q> f;
+    std::vector<Plane> pf;
+    void reset(int width, int height, Channels channels);
+};
+
+/// Per-row accounting of water removed by evaporation, summed in row order.
+struct WaterLedger {
+    std::vector<double> surface;   ///< epsilon_s, per row
+    std::vector<double> boundary;  ///< epsilon_b, per row
+    void reset(int height) { surface.assign(height, 0.0); boundary.assign(height, 0.0); }
+};
+
+/// A site where the numbers left the model's domain (see guard in step.cpp).
+struct Divergence {
+    bool found = false;
+    int x = 0, y = 0;
+    float rho = 0, speed = 0;
+};
+
+/// 1. Deposit: stamp masked by receptivity max(1 - rho/lambda, m) onto the surface.
+void deposit(State& st, const InkParams& p, const Stamp& stamp, Rows rows);
+/// 2. Seep (eq. 7-8) and the deposited sites' imposed velocity; saves rho_prev.
+void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity_field, Rows rows);
+/// 3. Blocking (eq. 10) and pinning sites (eq. 13).
+void blocking(State& st, const InkParams& p, Rows rows);
+/// 4. BGK collision in place with psi (eq. 1, 11, 12).
+void collide(State& st, const InkParams& p, Rows rows);
+/// 5. Streaming with partial bounce-back (eq. 9) into scratch.f.
+void stream(const State& st, const InkParams& p, Scratch& scratch, WaterLedger& ledger, Rows rows);
+/// 6. Macroscopic update from st.f: rho, u, surface evaporation, speed clamp.
+void macroscopic(State& st, const InkParams& p, WaterLedger& ledger,
+                 std::vector<Divergence>& divergence, Rows rows);
+/// 7. Pigment advection (eq. 14-15 and MoXi's hindrance) into scratch.pf.
+void advect(const State& st, const InkParams& p, Scratch& scratch, Rows rows);
+/// 8. Fixture (MoXi): flow pigment settles as the water leaves.
+void fixture(State& st, const InkParams& p, Rows rows);
+
+/// Lattice velocity bound applied by the clamp of phase 6 and by collision: low Mach
+/// (|u| / c_s ~ 0.26), the stable range measured in platform-notes.md.
+constexpr float kMaxLatticeSpeed = 0.15f;
+/// A raw lattice speed above the lattice sound speed 1/sqrt(3) means the run diverged.
+constexpr float kDivergedLatticeSpeed = 0.57735f;
+/// A density below this is more than the undershoot of a sharp front: the run diverged.
+constexpr float kNegativeDensityTolerance = -0.05f;
+
+/// Equilibrium distribution of He-Luo's incompressible LBE with MoXi's psi (eq. 11).
+inline float equilibrium(int i, float rho, float rho0_psi, float ux, float uy)
+{
+    const float eu = float(d2q9::ex[i]) * ux + float(d2q9::ey[i]) * uy;
+    const float uu = ux * ux + uy * uy;
+    return d2q9::w[i] * (rho + rho0_psi * (3.f * eu + 4.5f * eu * eu - 1.5f * uu));
+}
+
+/// Scales (ux, uy) so that its length is at most `limit`.
+inline void clamp_speed(float& ux, float& uy, float limit)
+{
+    const float speed2 = ux * ux + uy * uy;
+    if (speed2 > limit * limit) {
+        const float k = limit / std::sqrt(speed2);
+        ux *= k;
+        uy *= k;
+    }
+}
+
+}  // namespace inkplay::sim

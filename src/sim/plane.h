@@ -1,0 +1,81 @@
+#pragma once
+/// \file plane.h
+/// One scalar field over the lattice: a 2D array of T with 64-byte aligned rows.
+/// Every simulation field is a Plane (structure of arrays), never a struct per site.
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <new>
+
+namespace inkplay::sim {
+
+template <typename T> class PlaneT {
+public:
+    static constexpr size_t alignment = 64;
+
+    PlaneT() = default;
+    PlaneT(int width, int height) { reset(width, height); }
+    PlaneT(const PlaneT& other) { *this = other; }
+    PlaneT& operator=(const PlaneT& other)
+    {
+        if (this != &other) {
+            reset(other.m_width, other.m_height);
+            if (other.m_data)
+                std::memcpy(m_data.get(), other.m_data.get(), bytes());
+        }
+        return *this;
+    }
+    PlaneT(PlaneT&&) noexcept = default;
+    PlaneT& operator=(PlaneT&&) noexcept = default;
+
+    /// Reallocates to width x height, every value zero.
+    void reset(int width, int height)
+    {
+        m_width = width;
+        m_height = height;
+        const size_t per_row = alignment / sizeof(T);
+        m_stride = (size_t(width) + per_row - 1) / per_row * per_row;
+        m_data.reset();
+        if (width > 0 && height > 0) {
+            void* p = std::aligned_alloc(alignment, bytes());
+            if (!p)
+                throw std::bad_alloc();
+            m_data.reset(static_cast<T*>(p));
+            std::memset(p, 0, bytes());
+        }
+    }
+    void fill(T value)
+    {
+        for (int y = 0; y < m_height; ++y)
+            for (int x = 0; x < m_width; ++x)
+                row(y)[x] = value;
+    }
+
+    int width() const { return m_width; }
+    int height() const { return m_height; }
+    size_t stride() const { return m_stride; }
+    size_t bytes() const { return m_stride * size_t(m_height) * sizeof(T); }
+    bool empty() const { return !m_data; }
+
+    T* row(int y) { return m_data.get() + size_t(y) * m_stride; }
+    const T* row(int y) const { return m_data.get() + size_t(y) * m_stride; }
+    T& at(int x, int y) { return row(y)[x]; }
+    T at(int x, int y) const { return row(y)[x]; }
+
+private:
+    struct Free {
+        void operator()(T* p) const { std::free(p); }
+    };
+    int m_width = 0;
+    int m_height = 0;
+    size_t m_stride = 0;
+    std::unique_ptr<T[], Free> m_data;
+};
+
+using Plane = PlaneT<float>;
+using MaskPlane = PlaneT<std::uint8_t>;
+
+}  // namespace inkplay::sim

@@ -1,0 +1,49 @@
+#include "sim/math.h"
+#include "sim/phases.h"
+
+namespace inkplay::sim {
+
+void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity_field, Rows rows)
+{
+    const int width = st.width(), nc = st.channels.count();
+    const bool impose = velocity_field || p.initial_velocity[0] != 0.f || p.initial_velocity[1] != 0.f;
+    for (int y = rows.y0; y < rows.y1; ++y) {
+        float* s = st.s.row(y);
+        float* rho_row = st.rho.row(y);
+        std::uint8_t* deposited = st.deposited.row(y);
+        for (int x = 0; x < width; ++x) {
+            float rho = rho_row[x];
+            // Eq. 7: the fibres take what they have room for.
+            const float phi = clampf(s[x], 0.f, p.pi - rho);
+            if (phi > 0.f) {
+                // Eq. 8, with the rho before seeping.
+                for (int c = 0; c < nc; ++c) {
+                    float& pf = st.pf[c].row(y)[x];
+                    pf = (pf * rho + st.ps[c].row(y)[x] * phi) / (rho + phi);
+                }
+                s[x] -= phi;
+                // Added in equilibrium-at-rest proportions: momentum is unchanged.
+                for (int i = 0; i < d2q9::q; ++i)
+                    st.f[i].row(y)[x] += d2q9::w[i] * phi;
+                rho += phi;
+            }
+            if (deposited[x]) {
+                // Thesis 4.3.1: the frame's velocity is imposed on the sites it wetted,
+                // after seeping so that the water that just arrived carries it.
+                if (impose && rho > 0.f) {
+                    float ux = (velocity_field ? (*velocity_field)[0].row(y)[x] : p.initial_velocity[0]) / p.speed_scale;
+                    float uy = (velocity_field ? (*velocity_field)[1].row(y)[x] : p.initial_velocity[1]) / p.speed_scale;
+                    clamp_speed(ux, uy, kMaxLatticeSpeed);
+                    const float rho0_psi = p.rho0 * smoothstep(0.f, p.alpha, rho);
+                    for (int i = 0; i < d2q9::q; ++i)
+                        st.f[i].row(y)[x] = equilibrium(i, rho, rho0_psi, ux, uy);
+                }
+                deposited[x] = 0;
+            }
+            rho_row[x] = rho;
+            st.rho_prev.row(y)[x] = rho;
+        }
+    }
+}
+
+}  // namespace inkplay::sim
