@@ -27,11 +27,10 @@ add_library(inkplay_app STATIC
   app/ink_params.cpp app/reporter.cpp app/frame_source.cpp app/frame_sink.cpp
   app/paper_setup.cpp app/frame_loop.cpp)
 target_link_libraries(inkplay_app PUBLIC inkplay_config inkplay_color inkplay_io)
-target_compile_definitions(inkplay_app PRIVATE INKPLAY_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(inkplay_app PUBLIC INKPLAY_VERSION="${PROJECT_VERSION}")
 
 # cli/: the inkplay executable, at the top of the build tree beside ocio/.
 add_executable(inkplay cli/main.cpp cli/options.cpp cli/param_listing.cpp)
 target_link_libraries(inkplay PRIVATE inkplay_app)
-target_compile_definitions(inkplay PRIVATE INKPLAY_VERSION="${PROJECT_VERSION}")
 set_target_properties(inkplay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 configure_file(${PROJECT_SOURCE_DIR}/ocio/config.ocio ${PROJECT_BINARY_DIR}/ocio/config.ocio COPYONLY)

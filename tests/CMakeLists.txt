@@ -1,1 +1,23 @@
+find_package(doctest CONFIG REQUIRED)
+include(doctest)
 
+# Unit tests: doctest, one file per unit under test.
+add_executable(inkplay-unit
+  unit/main.cpp
+  unit/sim_conservation_test.cpp unit/sim_flow_test.cpp unit/sim_effects_test.cpp unit/sim_determinism_test.cpp
+  unit/config_test.cpp unit/color_test.cpp unit/sequence_test.cpp unit/frame_io_test.cpp)
+target_link_libraries(inkplay-unit PRIVATE inkplay_app doctest::doctest)
+target_compile_definitions(inkplay-unit PRIVATE INKPLAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+doctest_discover_tests(inkplay-unit)
+
+# End-to-end tests: pytest runs the real inkplay binary on files it generates.
+find_program(SYSTEM_PYTHON /usr/bin/python3 NO_DEFAULT_PATH)
+file(GLOB E2E_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_*.py)
+foreach(test_file ${E2E_TESTS})
+  get_filename_component(name ${test_file} NAME_WE)
+  add_test(NAME e2e.${name}
+           COMMAND ${SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${test_file})
+  set_tests_properties(e2e.${name} PROPERTIES
+    ENVIRONMENT "INKPLAY=$<TARGET_FILE:inkplay>;INKPLAY_SOURCE=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 600)
+endforeach()

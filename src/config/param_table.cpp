@@ -118,9 +118,9 @@ std::vector<ParamDef> make_table()
         real("epsilonS", "0.001", closed(0, 0.1, "evaporation per step; published 0 .. 0.005"), flow,
              "surface evaporation: water each wet site loses per step (published 0 .. 0.005)",
              "a stroke dries in a few hundred steps, so fixture and darkening complete in a short shot"),
-        real("epsilonB", "0.2", closed(0, 1, "a fraction of the bounced water"), flow,
+        real("epsilonB", "0.5", closed(0, 1, "a fraction of the bounced water"), flow,
              "boundary evaporation: fraction of water bounced by a pinning site that is lost (published 5e-5)",
-             "MoXi's 5e-5 darkens over thousands of passes; the demo dries in 300 steps, where 0.2 shows the dark rim"),
+             "MoXi's 5e-5 darkens over thousands of passes; the demo dries in 300 steps, and from about 0.4 the rim is darker than the middle (tested)"),
         // --- Pigment ---
         real("pfBackDistribution", "2.5", closed(0, 8), pig, "thesis: scale of the back-trace distance of pigment advection"),
         real("gamma", "0.1", closed(0, 1), pig, "hindrance in fast flow: pf = lerp(pf*, pf, gamma*)",

@@ -13,18 +13,19 @@ namespace {
 /// wet area. Dry corners further away are left out and the weights renormalised.
 bool back_trace(const State& st, float bx, float by, int c, float& out)
 {
-    const int width = st.width(), height = st.height();
     const int x0 = (int)std::floor(bx), y0 = (int)std::floor(by);
     const float tx = bx - float(x0), ty = by - float(y0);
     float sum = 0.f, weight = 0.f;
     for (int j = 0; j < 4; ++j) {
-        const int cx = x0 + (j & 1), cy = y0 + (j >> 1);
+        const int gx = x0 + (j & 1), gy = y0 + (j >> 1);  // corner on the unwrapped grid
+        int cx, cy;
+        const bool inside = neighbour(st, gx, gy, 0, 0, cx, cy);
         const float wx = (j & 1) ? tx : 1.f - tx;
         const float wy = (j >> 1) ? ty : 1.f - ty;
         const float wgt = wx * wy;
-        const bool wet = cx >= 0 && cy >= 0 && cx < width && cy < height && st.rho.row(cy)[cx] > 0.f;
+        const bool wet = inside && st.rho.row(cy)[cx] > 0.f;
         if (!wet) {
-            if (std::fabs(bx - float(cx)) < 0.5f && std::fabs(by - float(cy)) < 0.5f)
+            if (std::fabs(bx - float(gx)) < 0.5f && std::fabs(by - float(gy)) < 0.5f)
                 return false;
             continue;
         }
@@ -41,7 +42,7 @@ bool back_trace(const State& st, float bx, float by, int c, float& out)
 
 void advect(const State& st, const InkParams& p, Scratch& scratch, Rows rows)
 {
-    const int width = st.width(), height = st.height(), nc = st.channels.count();
+    const int width = st.width(), nc = st.channels.count();
     for (int y = rows.y0; y < rows.y1; ++y) {
         const float* rho = st.rho.row(y);
         const float* rho_prev = st.rho_prev.row(y);
@@ -60,8 +61,8 @@ void advect(const State& st, const InkParams& p, Scratch& scratch, Rows rows)
                 for (int c = 0; c < nc; ++c) {
                     float sum = 0.f;
                     for (int i = 1; i < d2q9::q; ++i) {
-                        const int sx = x - d2q9::ex[i], sy = y - d2q9::ey[i];
-                        if (sx >= 0 && sy >= 0 && sx < width && sy < height)
+                        int sx, sy;
+                        if (neighbour(st, x, y, -d2q9::ex[i], -d2q9::ey[i], sx, sy))
                             sum += st.f[i].row(y)[x] * st.pf[c].row(sy)[sx];
                     }
                     scratch.pf[c].row(y)[x] = clampf(sum / rho[x], 0.f, 1.f);

@@ -7,11 +7,12 @@ namespace inkplay::sim {
 
 void blocking(State& st, const InkParams& p, Rows rows)
 {
-    const int width = st.width(), height = st.height();
+    const int width = st.width();
     const int glue = st.channels.glue();
     const float sqrt2 = 1.41421356f;
-    auto rho_at = [&](int x, int y) {
-        return (x < 0 || y < 0 || x >= width || y >= height) ? 0.f : st.rho.row(y)[x];
+    // Rho of the i-th neighbour, 0 outside a closed canvas.
+    auto rho_at = [&](int x, int y, int i, int& nx, int& ny) {
+        return neighbour(st, x, y, d2q9::ex[i], d2q9::ey[i], nx, ny) ? st.rho.row(ny)[nx] : 0.f;
     };
     for (int y = rows.y0; y < rows.y1; ++y) {
         const float* rho = st.rho.row(y);
@@ -29,9 +30,9 @@ void blocking(State& st, const InkParams& p, Rows rows)
                 // pinning is that of the water arriving, the most glue of its wet
                 // neighbours (MoXi leaves this open).
                 float arriving_glue = 0.f;
+                int nx, ny;
                 for (int i = 1; i < d2q9::q; ++i) {
-                    const int nx = x + d2q9::ex[i], ny = y + d2q9::ey[i];
-                    if (rho_at(nx, ny) > 0.f)
+                    if (rho_at(x, y, i, nx, ny) > 0.f)
                         arriving_glue = std::max(arriving_glue, st.pf[glue].row(ny)[nx]);
                 }
                 const float sigma = p.q[0] + p.q[1] * h[x]
@@ -39,7 +40,7 @@ void blocking(State& st, const InkParams& p, Rows rows)
                 pin = true;
                 for (int i = 1; i < d2q9::q && pin; ++i) {
                     const float limit = i <= 4 ? sigma : sqrt2 * sigma;
-                    pin = rho_at(x + d2q9::ex[i], y + d2q9::ey[i]) < limit;
+                    pin = rho_at(x, y, i, nx, ny) < limit;
                 }
             }
             pinned[x] = pin;

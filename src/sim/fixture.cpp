@@ -5,6 +5,20 @@
 
 namespace inkplay::sim {
 
+float fixture_rate(float rho_prev, float rho, float glue, const InkParams& p)
+{
+    // MoXi's fixture procedure: the fraction of water that left this step...
+    const float loss = std::max(rho_prev - rho, 0.f);
+    float F = rho_prev > 0.f ? loss / rho_prev : 0.f;
+    // ...settles its pigment, faster in shallow water and with more glue...
+    const float mu_star = clampf(p.mu + p.xi * glue, 0.f, 1.f);
+    F = std::max(F * (1.f - smoothstep(0.f, mu_star, rho)), p.eta);
+    // ...and everything once the site is dry.
+    if (!(rho > 0.f))
+        F = 1.f;
+    return std::min(F, 1.f);
+}
+
 void fixture(State& st, const InkParams& p, Rows rows)
 {
     const int width = st.width(), nc = st.channels.count();
@@ -16,16 +30,7 @@ void fixture(State& st, const InkParams& p, Rows rows)
         for (int x = 0; x < width; ++x) {
             if (!(rho_prev[x] > 0.f) && !(rho[x] > 0.f))
                 continue;  // never wet this step: nothing in the flow layer
-            // MoXi's fixture procedure: the fraction of water that left this step...
-            const float loss = std::max(rho_prev[x] - rho[x], 0.f);
-            float F = rho_prev[x] > 0.f ? loss / rho_prev[x] : 0.f;
-            // ...settles its pigment, faster in shallow water and with more glue...
-            const float mu_star = clampf(p.mu + p.xi * st.pf[glue].row(y)[x], 0.f, 1.f);
-            F = std::max(F * (1.f - smoothstep(0.f, mu_star, rho[x])), p.eta);
-            // ...and everything once the site is dry.
-            if (!(rho[x] > 0.f))
-                F = 1.f;
-            F = std::min(F, 1.f);
+            const float F = fixture_rate(rho_prev[x], rho[x], st.pf[glue].row(y)[x], p);
             float fixed = 0.f;
             for (int c = 0; c < nc; ++c) {
                 float& pf = st.pf[c].row(y)[x];

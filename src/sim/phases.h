@@ -57,6 +57,23 @@ void macroscopic(State& st, const InkParams& p, WaterLedger& ledger,
 void advect(const State& st, const InkParams& p, Scratch& scratch, Rows rows);
 /// 8. Fixture (MoXi): flow pigment settles as the water leaves.
 void fixture(State& st, const InkParams& p, Rows rows);
+/// The fraction of flow pigment a site fixes this step (MoXi's procedure).
+float fixture_rate(float rho_prev, float rho, float glue, const InkParams& p);
+
+/// The site x + dx, y + dy: false when it is outside a closed canvas; on a periodic
+/// one (tests, tileable paper) the coordinates wrap.
+inline bool neighbour(const State& st, int x, int y, int dx, int dy, int& nx, int& ny)
+{
+    nx = x + dx;
+    ny = y + dy;
+    const int w = st.width(), h = st.height();
+    if (st.periodic) {
+        nx = (nx + w) % w;
+        ny = (ny + h) % h;
+        return true;
+    }
+    return nx >= 0 && ny >= 0 && nx < w && ny < h;
+}
 
 /// Lattice velocity bound applied by the clamp of phase 6 and by collision: low Mach
 /// (|u| / c_s ~ 0.26), the stable range measured in platform-notes.md.

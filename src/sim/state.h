@@ -23,6 +23,9 @@ struct State {
 
     Channels channels;
     long long step = 0;  ///< steps completed
+    /// The canvas edge is a closed wall (full bounce-back) unless periodic, where
+    /// the lattice wraps around (the shear-wave test uses it).
+    bool periodic = false;
 
     // Surface layer: water s, constituent concentrations ps.
     Plane s;

@@ -5,7 +5,7 @@ namespace inkplay::sim {
 
 void stream(const State& st, const InkParams& p, Scratch& scratch, WaterLedger& ledger, Rows rows)
 {
-    const int width = st.width(), height = st.height();
+    const int width = st.width();
     for (int y = rows.y0; y < rows.y1; ++y) {
         const float* kappa = st.kappa.row(y);
         const std::uint8_t* pinned = st.pinned.row(y);
@@ -13,12 +13,11 @@ void stream(const State& st, const InkParams& p, Scratch& scratch, WaterLedger& 
         std::copy_n(st.f[0].row(y), width, scratch.f[0].row(y));  // rest particles stay
         for (int i = 1; i < d2q9::q; ++i) {
             const int k = d2q9::opposite[i];
-            const int sy = y - d2q9::ey[i];
             const float* fk = st.f[k].row(y);
             float* out = scratch.f[i].row(y);
             for (int x = 0; x < width; ++x) {
-                const int sx = x - d2q9::ex[i];
-                const bool inside = sx >= 0 && sx < width && sy >= 0 && sy < height;
+                int sx, sy;
+                const bool inside = neighbour(st, x, y, -d2q9::ex[i], -d2q9::ey[i], sx, sy);
                 // Eq. 9: the link's kappa is the mean of its two sites, clamped to
                 // [0, 1] so that both weights stay non-negative. The frame's edge is
                 // a closed wall (full bounce-back), so no water leaves the canvas.

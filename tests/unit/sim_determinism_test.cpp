@@ -1,0 +1,84 @@
+// Same inputs and seed give the same bits, for any thread count.
+
+#include "sim_helpers.h"
+#include "sim/render.h"
+
+#include <doctest/doctest.h>
+
+#include <cstring>
+
+#include <tbb/global_control.h>
+
+using namespace inkplay;
+using namespace inkplay::test;
+
+namespace {
+
+bool same_bits(const sim::Plane& a, const sim::Plane& b)
+{
+    for (int y = 0; y < a.height(); ++y)
+        if (std::memcmp(a.row(y), b.row(y), a.width() * sizeof(float)) != 0)
+            return false;
+    return true;
+}
+
+sim::Rendered run(int threads)
+{
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    sim::Simulation sim(97, 61, default_params());  // sizes that split unevenly
+    textured_paper(sim, 11);
+    sim.deposit(disc_stamp(97, 61, 40, 30, 12, 2.5f));
+    for (int i = 0; i < 60; ++i) {
+        if (i == 20)
+            sim.deposit(disc_stamp(97, 61, 55, 28, 8, 1.5f, 0.3f));
+        sim.step();
+    }
+    return sim::render(sim.state());
+}
+
+}  // namespace
+
+TEST_CASE("frames_are_bit_identical_for_1_2_and_3_threads")
+{
+    const sim::Rendered one = run(1), two = run(2), three = run(3);
+    for (int c = 0; c < 4; ++c) {
+        CHECK(same_bits(one.rgba[c], two.rgba[c]));
+        CHECK(same_bits(one.rgba[c], three.rgba[c]));
+    }
+}
+
+TEST_CASE("generated_textures_depend_on_the_seed_alone")
+{
+    sim::Plane a1, p1;
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        a1 = sim::generate_alum(130, 70, 5, 0.05f);
+        p1 = sim::generate_pinning(130, 70, 5, 0.4f, 6.f);
+    }
+    CHECK(same_bits(a1, sim::generate_alum(130, 70, 5, 0.05f)));
+    CHECK(same_bits(p1, sim::generate_pinning(130, 70, 5, 0.4f, 6.f)));
+    CHECK_FALSE(same_bits(a1, sim::generate_alum(130, 70, 6, 0.05f)));
+    // Light marks on black, in [0, 1]: dots and short lines, not a grey wash.
+    const int lit_alum = count_above(a1, 0.f), lit_pin = count_above(p1, 0.f);
+    CHECK(lit_alum > 130 * 70 * 0.05);
+    CHECK(lit_alum < 130 * 70 * 0.6);
+    CHECK(lit_pin > 130 * 70 * 0.05);
+    CHECK(lit_pin < 130 * 70 * 0.6);
+    for (const sim::Plane* t : {&a1, &p1})
+        for (int y = 0; y < 70; ++y)
+            for (int x = 0; x < 130; ++x)
+                REQUIRE((t->at(x, y) >= 0.f && t->at(x, y) <= 1.f));
+}
+
+TEST_CASE("a_small_grain_texture_tiles_seamlessly")
+{
+    sim::Plane tile(5, 3);
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 5; ++x)
+            tile.at(x, y) = float(x + 10 * y);
+    const sim::Plane big = sim::tile_texture(tile, 12, 7);
+    CHECK(big.at(0, 0) == 0.f);
+    CHECK(big.at(5, 0) == 0.f);
+    CHECK(big.at(7, 4) == tile.at(2, 1));
+    CHECK(big.at(11, 6) == tile.at(1, 0));
+}

@@ -1,0 +1,117 @@
+// The effects' laws: stain size, darkened boundary, fixture rate.
+
+#include "sim_helpers.h"
+
+#include <doctest/doctest.h>
+
+#include <vector>
+
+using namespace inkplay;
+using namespace inkplay::test;
+
+namespace {
+
+/// Final stain: runs a disc until dry (or `steps`) and returns the fixture plane.
+sim::Plane stain(sim::InkParams p, float water, float glue = 0.3f, int steps = 900)
+{
+    sim::Simulation sim(96, 96, p);
+    textured_paper(sim, 3);
+    sim.deposit(disc_stamp(96, 96, 48, 48, 12, water, 0.6f, glue));
+    for (int i = 0; i < steps && count_above(sim.state().rho, 0.f) + count_above(sim.state().s, 0.f); ++i)
+        sim.step();
+    return sim.state().px[0];
+}
+
+int area(const sim::Plane& px) { return count_above(px, 0.02f); }
+
+/// Mean fixture within 2 sites of the visible stain's edge over the mean further
+/// inside. Visible: at least a quarter of the pigment the ink carried (0.6).
+double boundary_ratio(const sim::Plane& px)
+{
+    const int w = px.width(), h = px.height();
+    auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && px.at(x, y) > 0.15f; };
+    double band = 0, inner = 0;
+    int nb = 0, ni = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (!in(x, y))
+                continue;
+            int d = 99;  // Chebyshev distance to the outside, up to 6
+            for (int r = 1; r <= 6 && d == 99; ++r)
+                for (int dy = -r; dy <= r && d == 99; ++dy)
+                    for (int dx = -r; dx <= r; ++dx)
+                        if (!in(x + dx, y + dy)) {
+                            d = r;
+                            break;
+                        }
+            if (d <= 2)
+                band += px.at(x, y), ++nb;
+            else if (d == 99)
+                inner += px.at(x, y), ++ni;
+        }
+    REQUIRE(nb > 0);
+    REQUIRE(ni > 0);
+    return (band / nb) / (inner / ni);
+}
+
+}  // namespace
+
+TEST_CASE("more_water_gives_a_larger_stain")
+{
+    const sim::InkParams p = default_params();
+    const int small = area(stain(p, 1.f)), large = area(stain(p, 2.5f));
+    MESSAGE("stain area: water 1 -> " << small << ", water 2.5 -> " << large);
+    CHECK(large > small * 1.2);
+}
+
+TEST_CASE("a_larger_q1_or_more_glue_blocking_gives_a_smaller_stain")
+{
+    sim::InkParams p = default_params();
+    const int base = area(stain(p, 2.5f));
+    sim::InkParams high_q1 = p;
+    high_q1.q[0] = 2.f * p.q[0];
+    sim::InkParams gluey = p;
+    gluey.k[3] = 3.f * p.k[3];
+    const int with_q1 = area(stain(high_q1, 2.5f)), with_glue = area(stain(gluey, 2.5f, 0.6f));
+    MESSAGE("stain area: base " << base << ", 2 q1 " << with_q1 << ", 3 k4 and 2 glue " << with_glue);
+    CHECK(with_q1 < base);
+    CHECK(with_glue < base);
+}
+
+TEST_CASE("boundary_evaporation_darkens_the_edge_more_the_stronger_it_is")
+{
+    sim::InkParams p = default_params();
+    p.epsilon_b = 0.f;
+    const double none = boundary_ratio(stain(p, 2.5f));
+    p.epsilon_b = 0.5f;
+    const double some = boundary_ratio(stain(p, 2.5f));
+    p.epsilon_b = 0.8f;
+    const double more = boundary_ratio(stain(p, 2.5f));
+    MESSAGE("darkened-boundary ratio: epsilonB 0 -> " << none << ", 0.5 -> " << some << ", 0.8 -> " << more);
+    CHECK(none < 1.0);  // without it, the light fringe: the edge is paler than the middle
+    CHECK(some > 1.0);
+    CHECK(some > none);
+    CHECK(more > some);
+}
+
+TEST_CASE("the_fixture_rate_obeys_moxi")
+{
+    const sim::InkParams p = default_params();
+    for (float rho_prev : {0.05f, 0.3f, 1.f}) {
+        float last = 2.f;
+        for (float rho = 0.f; rho <= rho_prev; rho += rho_prev / 16) {
+            const float F = sim::fixture_rate(rho_prev, rho, 0.1f, p);
+            CHECK(F >= p.eta);
+            CHECK(F <= 1.f);
+            CHECK(F <= last + 1e-7f);  // never rises with rho
+            last = F;
+            float last_glue = 0.f;
+            for (float glue : {0.f, 0.1f, 0.3f, 0.8f}) {  // never falls with glue
+                const float G = sim::fixture_rate(rho_prev, rho, glue, p);
+                CHECK(G >= last_glue - 1e-7f);
+                last_glue = G;
+            }
+        }
+        CHECK(sim::fixture_rate(rho_prev, 0.f, 0.1f, p) == 1.f);  // dry: everything settles
+    }
+}

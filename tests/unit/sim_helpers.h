@@ -1,0 +1,71 @@
+#pragma once
+// Builders shared by the sim/ tests: parameters from the table's defaults, stamps,
+// and sums over planes (in a fixed order).
+
+#include "app/ink_params.h"
+#include "config/param_set.h"
+#include "sim/paper.h"
+#include "sim/simulation.h"
+
+#include <cmath>
+
+namespace inkplay::test {
+
+/// The shipped defaults, exactly as a run without a config file gets them.
+inline sim::InkParams default_params() { return app::ink_params(config::ParamSet()); }
+
+/// A disc of water `water` carrying ink of concentration `ink` (and glue `glue`).
+inline sim::Stamp disc_stamp(int w, int h, float cx, float cy, float radius, float water, float ink = 0.6f,
+                             float glue = 0.3f)
+{
+    sim::Stamp s(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float d = std::sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy));
+            const float a = std::fmin(std::fmax(radius - d + 0.5f, 0.f), 1.f);
+            s.water.at(x, y) = a * water;
+            for (int c = 0; c < 3; ++c)
+                s.conc[c].at(x, y) = ink;
+            s.conc[3].at(x, y) = glue;
+            s.conc[4].at(x, y) = a;
+        }
+    return s;
+}
+
+/// Uniform paper: every site alike, so nothing breaks the symmetry of a disc.
+inline void uniform_paper(sim::Simulation& sim, float grain = 0.5f)
+{
+    const int w = sim.state().width(), h = sim.state().height();
+    sim::Plane g(w, h), a(w, h), p(w, h);
+    g.fill(grain);
+    sim.set_paper(std::move(g), std::move(a), std::move(p));
+}
+
+/// Generated, textured paper (alum and pinning from a seed, a noisy grain).
+inline void textured_paper(sim::Simulation& sim, std::uint64_t seed = 7)
+{
+    const int w = sim.state().width(), h = sim.state().height();
+    sim::Plane grain = sim::generate_alum(w, h, seed + 1, 0.3f);
+    sim.set_paper(std::move(grain), sim::generate_alum(w, h, seed, 0.05f),
+                  sim::generate_pinning(w, h, seed, 0.4f, 6.f));
+}
+
+inline double sum(const sim::Plane& p)
+{
+    double total = 0;
+    for (int y = 0; y < p.height(); ++y)
+        for (int x = 0; x < p.width(); ++x)
+            total += p.at(x, y);
+    return total;
+}
+
+inline int count_above(const sim::Plane& p, float threshold)
+{
+    int n = 0;
+    for (int y = 0; y < p.height(); ++y)
+        for (int x = 0; x < p.width(); ++x)
+            n += p.at(x, y) > threshold;
+    return n;
+}
+
+}  // namespace inkplay::test
