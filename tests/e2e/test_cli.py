@@ -1,0 +1,81 @@
+"""The command line: help, version, -c, --check, bare inkplay, usage errors."""
+import os
+import shutil
+
+from conftest import INKPLAY, SOURCE, run, stroke_rgba, write_image
+
+ISSUE_NAMES = ["tiff_in", "tiff_out", "compression", "omega", "rho0", "pi", "lambda", "baseMask", "alpha",
+               "k1", "k2", "k3", "k4", "k5", "pinningKappa", "q1", "q2", "q3", "theta", "epsilonS", "epsilonB",
+               "gamma", "varsigma", "eta", "mu", "xi", "speedScale", "pfBackDistribution", "initialVelocity",
+               "simStepExit", "stepsPerFrame", "seed", "grainTexture", "alumTexture", "pinningTexture",
+               "alphaFromImage", "maskingColourRGB", "invertAlpha", "inputColorSpace", "outputColorSpace",
+               "waterAmount", "glueAmount"]
+
+
+def test_help_and_version_exit_zero():
+    rc, out, _ = run("--help")
+    assert rc == 0
+    for flag in ("-o", "--frames", "--set", "--threads", "--check", "--aov", "--colorconfig"):
+        assert flag in out
+    rc, out, _ = run("--version")
+    assert rc == 0 and out.startswith("inkplay ")
+
+
+def test_dash_c_lists_every_parameter_with_syntax_default_range_and_description():
+    for flag in ("-c", "--config"):
+        rc, out, _ = run(flag)
+        assert rc == 0
+        for name in ISSUE_NAMES:
+            assert "\n  " + name + ", <" in out, name
+        assert "omega, <real>" in out and "range: (0, 2)" in out
+        assert "initialVelocity, <real>, <real>" in out
+        assert "default because:" in out
+
+
+def test_check_prints_every_resolved_value_and_its_origin(tmp):
+    cfg = tmp / "ok.txt"
+    cfg.write_text("omega, 0.9\nQ 2; 0.05\n")
+    rc, out, err = run("--check", cfg, "--set", "seed=5")
+    assert rc == 0, err
+    lines = {l.split()[0]: l for l in out.splitlines() if " = " in l}
+    for name in ISSUE_NAMES:
+        assert name in lines, name
+    assert "0.9" in lines["omega"] and "ok.txt:1" in lines["omega"]
+    assert "0.05" in lines["q2"] and "ok.txt:2" in lines["q2"]
+    assert "(--set)" in lines["seed"]
+    assert "(default)" in lines["k1"]
+
+
+def test_check_reports_all_errors_with_file_and_line_and_exits_78(tmp):
+    cfg = tmp / "bad.txt"
+    cfg.write_text("omgea, 1\nomega, 3\ninitialVelocity, 1\nseed, x\n")
+    rc, out, err = run("--check", cfg)
+    assert rc == 78
+    assert "%s:1: omgea: unknown parameter; did you mean 'omega'?" % cfg in err
+    assert "%s:2: omega: 3 is outside (0, 2)" % cfg in err
+    assert "%s:3: initialVelocity: expected 2 values, found 1" % cfg in err
+    assert "%s:4: seed: 'x' is not a number" % cfg in err
+
+
+def test_bare_inkplay_reads_config_txt_beside_the_binary(tmp):
+    shutil.copy(INKPLAY, tmp / "inkplay")
+    os.makedirs(tmp / "ocio")
+    shutil.copy(os.path.join(SOURCE, "ocio/config.ocio"), tmp / "ocio/config.ocio")
+    rc, _, err = run(binary=str(tmp / "inkplay"), cwd=tmp)
+    assert rc == 64
+    assert "looked for %s" % (tmp / "config.txt") in err
+    write_image(str(tmp / "stain.tif"), stroke_rgba())
+    (tmp / "config.txt").write_text("tiff_in, stain.tif\ntiff_out, out_%04d.tif\nsimStepExit, 3\n")
+    rc, out, err = run(binary=str(tmp / "inkplay"), cwd="/")
+    assert rc == 0, err
+    assert sorted(f for f in os.listdir(tmp) if f.startswith("out_")) == ["out_0000.tif", "out_0001.tif",
+                                                                         "out_0002.tif"]
+
+
+def test_usage_errors_exit_64():
+    rc, _, err = run("--no-such-flag")
+    assert rc == 64 and "inkplay: error:" in err
+    rc, _, err = run("a.tif", "b.tif", "-o", "x.#.exr")
+    assert rc == 64 and "two inputs" in err
+    rc, _, err = run("--threads", "many")
+    assert rc == 64 and "--threads" in err
