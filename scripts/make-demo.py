@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Makes the demo shipped in sequences/demo: a tileable paper grain of fibres and a
-short brush-stroke sequence (8-bit RGBA TIFF, LZW), deterministically from a seed.
+short brush-stroke sequence (8-bit RGBA TIFF, LZW), deterministically from a seed;
+and sequences/gallery/dab.tif, the input of the README gallery.
 
 Run with Debian's python3 (python3-openimageio, python3-numpy):
     /usr/bin/python3 scripts/make-demo.py sequences/demo
@@ -13,6 +14,7 @@ import numpy as np
 import OpenImageIO as oiio
 
 W, H = 720, 576          # PAL, as in the thesis
+STAMP = "2026:01:01 00:00:00"  # a fixed TIFF DateTime, so the files come out byte-identical
 GRAIN = 512              # the grain tile, seamless
 FRAMES = 16              # stroke frames
 
@@ -79,6 +81,7 @@ def stamp_segment(img, t0, t1, colour, radius):
 def write_rgba8(path, img):
     spec = oiio.ImageSpec(W, H, 4, "uint8")
     spec.attribute("compression", "lzw")
+    spec.attribute("DateTime", STAMP)
     spec.attribute("oiio:UnassociatedAlpha", 1)
     out = oiio.ImageOutput.create(path)
     if not out or not out.open(path, spec):
@@ -87,14 +90,35 @@ def write_rgba8(path, img):
     out.close()
 
 
+def make_dab(path):
+    """The gallery's input: one loaded brush dab, a little elongated, 256 x 256."""
+    n = 256
+    yy, xx = np.mgrid[0:n, 0:n].astype(np.float32)
+    a = np.clip(28 - np.sqrt(((xx - 128) / 1.6) ** 2 + (yy - 128) ** 2) + 0.5, 0, 1)
+    img = np.zeros((n, n, 4), np.float32)
+    img[..., 0], img[..., 1], img[..., 2], img[..., 3] = 0.30, 0.36, 0.55, a
+    spec = oiio.ImageSpec(n, n, 4, "uint8")
+    spec.attribute("compression", "lzw")
+    spec.attribute("DateTime", STAMP)
+    spec.attribute("oiio:UnassociatedAlpha", 1)
+    out = oiio.ImageOutput.create(path)
+    out.open(path, spec)
+    out.write_image(img)
+    out.close()
+
+
 def main():
     folder = sys.argv[1] if len(sys.argv) > 1 else "sequences/demo"
     os.makedirs(folder, exist_ok=True)
+    gallery = os.path.join(os.path.dirname(os.path.abspath(folder)), "gallery")
+    os.makedirs(gallery, exist_ok=True)
+    make_dab(os.path.join(gallery, "dab.tif"))
     rng = np.random.default_rng(20051)
 
     grain = make_grain(rng)
     spec = oiio.ImageSpec(GRAIN, GRAIN, 1, "uint8")
     spec.attribute("compression", "lzw")
+    spec.attribute("DateTime", STAMP)
     out = oiio.ImageOutput.create(os.path.join(folder, "graintexture.tif"))
     out.open(os.path.join(folder, "graintexture.tif"), spec)
     out.write_image(grain)

@@ -3,10 +3,13 @@
 #include "app/frame_sink.h"
 #include "app/frame_source.h"
 #include "app/ink_params.h"
+#include "app/keyboard.h"
+#include "app/thumbnail.h"
 #include "app/paper_setup.h"
 #include "color/color_pipeline.h"
 #include "common/error.h"
 #include "io/sequence.h"
+#include "sim/render.h"
 #include "sim/simulation.h"
 
 #include <OpenImageIO/filesystem.h>
@@ -112,6 +115,15 @@ void run_job(const Job& job, Reporter& reporter)
     sim::Simulation simulation(width, height, ink_params(params));
     simulation.set_paper(std::move(paper.grain), std::move(paper.alum), std::move(paper.pinning));
 
+    Keyboard keyboard;
+    if (keyboard.interactive()) {
+        std::string keys;
+        for (size_t i = 0; i < sim::aov_names().size(); ++i)
+            keys += format("{}{} {}", i ? ", " : "", i, sim::aov_names()[i]);
+        reporter.info("keys: " + keys + " (shown for the next step)");
+    }
+    int show_map = -1;  // the map asked for by a number key, for the next step
+
     int done = 0;
     for (const auto& frame : schedule) {
         if (frame.input) {
@@ -122,8 +134,15 @@ void run_job(const Job& job, Reporter& reporter)
         } else {
             reporter.detail(format("step {}: no input", frame.number));
         }
-        for (int s = 0; s < frame.steps; ++s)
+        for (int s = 0; s < frame.steps; ++s) {
+            if (auto key = keyboard.poll_digit())
+                show_map = *key;
             simulation.step();
+            if (show_map >= 0) {  // thesis 4.2.3: the map for this step, then back to normal
+                reporter.info(terminal_thumbnail(sim::aov(simulation.state(), sim::aov_names()[show_map]), 64));
+                show_map = -1;
+            }
+        }
         const std::string written = sink.write(simulation.state(), frame.output_number);
         reporter.progress(++done, int(schedule.size()), fs::filename(written));
     }
