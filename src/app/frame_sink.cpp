@@ -32,9 +32,9 @@ FrameSink::FrameSink(const config::ParamSet& params, const color::ColorPipeline&
 
 std::string FrameSink::name_for(int output_number) const { return io::format_frame(m_pattern, output_number); }
 
-std::string FrameSink::write(const sim::State& state, int output_number) const
+std::string FrameSink::write(const sim::State& state, const sim::InkParams& params, int output_number) const
 {
-    sim::Rendered image = sim::render(state);
+    sim::Rendered image = sim::render(state, params);
     auto& rgba = image.rgba;
     m_colour.convert({&rgba[0], &rgba[1], &rgba[2]}, m_colour.working_space(), m_output_space);
     if (m_premultiply)

@@ -6,6 +6,7 @@
 #include "color/color_pipeline.h"
 #include "config/param_set.h"
 #include "io/frame_writer.h"
+#include "sim/params.h"
 #include "sim/state.h"
 
 #include <string>
@@ -21,7 +22,7 @@ public:
 
     std::string name_for(int output_number) const;
     /// Writes frame `output_number`; returns the file name.
-    std::string write(const sim::State& state, int output_number) const;
+    std::string write(const sim::State& state, const sim::InkParams& params, int output_number) const;
     const std::string& output_space() const { return m_output_space; }
 
 private:

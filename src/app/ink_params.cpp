@@ -32,6 +32,9 @@ sim::InkParams ink_params(const config::ParamSet& ps)
     p.eta = r("eta");
     p.mu = r("mu");
     p.xi = r("xi");
+    p.boundary_trimming = ps.boolean("boundaryTrimming");
+    p.trim_scale = r("trimScale");
+    p.trim_bias = r("trimBias");
     return p;
 }
 

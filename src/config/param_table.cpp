@@ -134,6 +134,11 @@ std::vector<ParamDef> make_table()
              "pigment settles in the thin water near the edges first"),
         real("xi", "1", closed(0, 100), fix, "how much glue raises mu (faster settling with glue)",
              "gluey ink (0.3) settles in water up to 0.45 deep"),
+        boolean("boundaryTrimming", "false", fix, "MoXi's boundary trimming: bare paper where rho_trim + trimScale (G + trimBias) < 0"),
+        real("trimScale", "0.02", at_least(0), fix, "trimming: how much the grain moves the trimmed edge (MoXi rscale)",
+             "sites that never held more than about 0.01 water are trimmed"),
+        real("trimBias", "-0.5", closed(-1, 1), fix, "trimming: grain offset (MoXi rbias); -0.5 centres the grain",
+             "grain below the middle trims, above it keeps: the edge follows the fibres"),
         // --- Surface ---
         real("pi", "1", above(0), flow, "capacity of the paper fibres (thesis eq. 7); published 1"),
         real("lambda", "0.5", above(0, "receptivity divides by lambda; published 0.3 .. 1"), flow,

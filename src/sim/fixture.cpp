@@ -41,6 +41,9 @@ void fixture(State& st, const InkParams& p, Rows rows)
                     fixed += moved;  // h counts matter (pigment, glue), not coverage
             }
             h[x] += fixed;
+            // MoXi's boundary trimming remembers how much water reached each site.
+            float& trim = st.rho_trim.row(y)[x];
+            trim = std::max(trim, rho[x]);
         }
     }
 }

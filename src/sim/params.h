@@ -33,6 +33,10 @@ struct InkParams {
     float eta = 0;
     float mu = 0;
     float xi = 0;
+    // MoXi's boundary trimming (render only)
+    bool boundary_trimming = false;
+    float trim_scale = 0;  ///< rscale
+    float trim_bias = 0;   ///< rbias
 };
 
 }  // namespace inkplay::sim

@@ -7,7 +7,7 @@
 
 namespace inkplay::sim {
 
-Rendered render(const State& st)
+Rendered render(const State& st, const InkParams& params)
 {
     const int width = st.width(), height = st.height();
     const Channels ch = st.channels;
@@ -16,6 +16,12 @@ Rendered render(const State& st)
         p.reset(width, height);
     tbb::parallel_for(0, height, [&](int y) {
         for (int x = 0; x < width; ++x) {
+            if (params.boundary_trimming
+                && st.rho_trim.at(x, y) + params.trim_scale * (st.grain.at(x, y) + params.trim_bias) < 0.f) {
+                out.rgba[0].at(x, y) = out.rgba[1].at(x, y) = out.rgba[2].at(x, y) = 1.f;
+                out.rgba[3].at(x, y) = 0.f;
+                continue;
+            }
             const float a = clampf(st.px[ch.alpha()].at(x, y) + st.pf[ch.alpha()].at(x, y), 0.f, 1.f);
             for (int c = 0; c < 3; ++c) {
                 float ink = 0.f;

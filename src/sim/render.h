@@ -2,6 +2,7 @@
 /// \file render.h
 /// Phase 9 (model.md): what the paper looks like, and the inspection maps (AOVs).
 
+#include "sim/params.h"
 #include "sim/plane.h"
 #include "sim/state.h"
 
@@ -18,8 +19,11 @@ struct Rendered {
 
 /// Fixture plus still-wet flow pigment, CMY back to RGB (R = 1 - C ...). The colour
 /// is chosen so that the premultiplied pixel, over white paper, is exactly 1 - C:
-/// unpremultiplied RGB = 1 - C/A, with A the advected alpha pigment.
-Rendered render(const State& st);
+/// unpremultiplied RGB = 1 - C/A, with A the advected alpha pigment. With
+/// boundary trimming (MoXi), a site is bare paper where
+/// rho_trim + trim_scale * (G + trim_bias) < 0: the faint outermost water leaves no
+/// mark, and the edge it leaves follows the grain.
+Rendered render(const State& st, const InkParams& params);
 
 /// One named map of the state, as EXR channels (`water.Y`, `velocity.x` ...).
 struct Aov {

@@ -18,6 +18,8 @@ State::State(int width, int height, Channels ch) : channels(ch)
     uy.reset(width, height);
     planes(pf);
     rho_prev.reset(width, height);
+    rho_trim.reset(width, height);
+    rho_trim.fill(kNeverWet);
     planes(px);
     h.reset(width, height);
     grain.reset(width, height);
@@ -32,7 +34,7 @@ State::State(int width, int height, Channels ch) : channels(ch)
 size_t State::bytes_per_site(Channels ch)
 {
     const size_t floats = 1 /*s*/ + ch.count() /*ps*/ + d2q9::q /*f*/ + 3 /*rho,u*/
-                          + ch.count() /*pf*/ + 1 /*rho_prev*/ + ch.count() /*px*/
+                          + ch.count() /*pf*/ + 2 /*rho_prev, rho_trim*/ + ch.count() /*px*/
                           + 1 /*h*/ + 3 /*paper*/ + 1 /*kappa*/;
     return floats * sizeof(float) + 2 /*masks*/;
 }

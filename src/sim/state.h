@@ -13,6 +13,9 @@
 
 namespace inkplay::sim {
 
+/// rho_trim of a site that was never wet: MoXi's "small negative value on dry sites".
+constexpr float kNeverWet = -1e-4f;
+
 struct State {
     State() = default;
     State(int width, int height, Channels channels = {});
@@ -35,6 +38,7 @@ struct State {
     Plane rho, ux, uy;
     std::vector<Plane> pf;
     Plane rho_prev;  ///< rho at the start of the flow phases of the last step
+    Plane rho_trim;  ///< most water the site ever held; kNeverWet where it never was
     // Fixture layer: settled concentrations px, accumulated fixed constituents h.
     std::vector<Plane> px;
     Plane h;

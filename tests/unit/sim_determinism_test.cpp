@@ -33,7 +33,7 @@ sim::Rendered run(int threads)
             sim.deposit(disc_stamp(97, 61, 55, 28, 8, 1.5f, 0.3f));
         sim.step();
     }
-    return sim::render(sim.state());
+    return sim::render(sim.state(), sim.params());
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The effects' laws: stain size, darkened boundary, fixture rate.
 
+#include "sim/render.h"
 #include "sim_helpers.h"
 
 #include <doctest/doctest.h>
@@ -114,4 +115,25 @@ TEST_CASE("the_fixture_rate_obeys_moxi")
         }
         CHECK(sim::fixture_rate(rho_prev, 0.f, 0.1f, p) == 1.f);  // dry: everything settles
     }
+}
+
+TEST_CASE("boundary_trimming_leaves_bare_paper_where_only_a_trace_of_water_reached")
+{
+    sim::InkParams p = default_params();
+    sim::Simulation sim(96, 96, p);
+    textured_paper(sim, 3);
+    sim.deposit(disc_stamp(96, 96, 48, 48, 12, 2.5f));
+    for (int i = 0; i < 200; ++i)
+        sim.step();
+    const sim::Rendered plain = sim::render(sim.state(), p);
+    p.boundary_trimming = true;
+    p.trim_scale = 0.5f;  // trims every site that held less than ~0.25 water
+    const sim::Rendered trimmed = sim::render(sim.state(), p);
+    const int inked = count_above(plain.rgba[3], 0.f), kept = count_above(trimmed.rgba[3], 0.f);
+    MESSAGE("inked sites: " << inked << ", after trimming " << kept);
+    CHECK(kept < inked);
+    CHECK(kept > inked / 4);
+    // the centre, which was soaked, is untouched
+    CHECK(trimmed.rgba[3].at(48, 48) == plain.rgba[3].at(48, 48));
+    CHECK(trimmed.rgba[0].at(48, 48) == plain.rgba[0].at(48, 48));
 }
