@@ -20,6 +20,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-fast-math)
 include(cmake/Dependencies.cmake)
 
 add_subdirectory(src)
+add_subdirectory(bench)
 
 include(CTest)
 if(BUILD_TESTING)

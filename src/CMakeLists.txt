@@ -7,7 +7,7 @@ target_include_directories(inkplay_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_library(inkplay_sim STATIC
   sim/state.cpp sim/stamp.cpp sim/paper.cpp sim/simulation.cpp sim/render.cpp
   sim/deposit.cpp sim/seep.cpp sim/blocking.cpp sim/collide.cpp sim/stream.cpp
-  sim/macroscopic.cpp sim/advect.cpp sim/fixture.cpp)
+  sim/macroscopic.cpp sim/advect.cpp sim/fixture.cpp sim/traffic.cpp)
 target_link_libraries(inkplay_sim PUBLIC inkplay_common TBB::tbb)
 
 # config/: the parameter table and the thesis config-file parser.

@@ -21,3 +21,9 @@ foreach(test_file ${E2E_TESTS})
     ENVIRONMENT "INKPLAY=$<TARGET_FILE:inkplay>;INKPLAY_SOURCE=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 600)
 endforeach()
+
+# The benchmark runs by hand (README "Performance"); here only its smoke test: every
+# case runs on small grids and the JSON is well formed.
+add_test(NAME bench.quick_json COMMAND ${SYSTEM_PYTHON} -c
+  "import json,subprocess,sys; r=json.loads(subprocess.run([sys.argv[1],'--quick','--json'],check=True,capture_output=True,text=True).stdout); cases={x['case'] for x in r}; assert cases=={'full','stroke10','lbm','e2e','e2e_nowrite'}, cases; assert all(x['mlups']>0 and x['stream_gbps']>0 and x['bytes_per_site']>0 for x in r); assert {x['threads'] for x in r}=={1,2}; print(len(r),'results')"
+  $<TARGET_FILE:inkplay-bench>)

@@ -143,7 +143,9 @@ void run_job(const Job& job, Reporter& reporter)
                 show_map = -1;
             }
         }
-        const std::string written = sink.write(simulation.state(), simulation.params(), frame.output_number);
+        const std::string written = job.write_output
+                                        ? sink.write(simulation.state(), simulation.params(), frame.output_number)
+                                        : "(not written)";
         reporter.progress(++done, int(schedule.size()), fs::filename(written));
     }
 }

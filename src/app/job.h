@@ -18,6 +18,7 @@ struct Job {
     std::vector<std::string> aovs;      ///< --aov
     std::string colorconfig;            ///< --colorconfig
     std::string shipped_colorconfig;    ///< ocio/config.ocio found beside the binary
+    bool write_output = true;           ///< false: --no-output
 };
 
 }  // namespace inkplay::app

@@ -74,6 +74,7 @@ app::Job make_job(const cli::Options& o)
         for (auto name : OIIO::Strutil::splitsv(o.aov, ","))
             job.aovs.emplace_back(OIIO::Strutil::strip(name));
     job.colorconfig = o.colorconfig;
+    job.write_output = !o.no_output;
     job.shipped_colorconfig = find_shipped_colorconfig();
     return job;
 }

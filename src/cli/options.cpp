@@ -49,6 +49,8 @@ void build(OIIO::ArgParse& ap, Options& o)
                 throw Error(ErrorKind::usage, "--threads: '" + v + "' is not a thread count");
             o.threads = int(n);
         });
+    ap.arg("--no-output").help("simulate without rendering or writing frames (for timing)")
+        .action([&](Args) { o.no_output = true; });
     ap.arg("-v").help("one line per step: `step 9: deposit image_09.tif`").action([&](Args) { o.verbose = true; });
     ap.arg("-q").help("only warnings and errors").action([&](Args) { o.quiet = true; });
     ap.arg("--help").help("print this help").action([&](Args) { o.help = true; });

@@ -18,6 +18,7 @@ struct Options {
     int threads = 0;                      ///< 0: all cores
     bool verbose = false, quiet = false;
     bool list_params = false;             ///< -c / --config
+    bool no_output = false;               ///< --no-output: simulate only (benchmarks)
     bool help = false, version = false;
 };
 

@@ -1,0 +1,214 @@
+#include "cases.h"
+
+#include "app/ink_params.h"
+#include "config/param_set.h"
+#include "sim/paper.h"
+#include "sim/simulation.h"
+#include "sim/traffic.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+namespace inkplay::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double median(std::vector<double> v)
+{
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+/// Median seconds per call of `step` over `reps` repetitions of `per_rep` calls.
+double time_per_step(const std::function<void()>& step, int reps, int per_rep)
+{
+    step();  // warm-up: page faults, caches
+    std::vector<double> times;
+    for (int r = 0; r < reps; ++r) {
+        const auto t0 = Clock::now();
+        for (int i = 0; i < per_rep; ++i)
+            step();
+        times.push_back(seconds_since(t0) / per_rep);
+    }
+    return median(times);
+}
+
+sim::InkParams bench_params()
+{
+    sim::InkParams p = app::ink_params(config::ParamSet());
+    p.epsilon_s = 1e-5f;  // stays wet for the whole measurement
+    p.initial_velocity[0] = 0.05f;
+    p.initial_velocity[1] = 0.02f;
+    return p;
+}
+
+/// Water everywhere `inside(x, y)` says, on textured paper, flowing.
+sim::Simulation wet_simulation(int w, int h, const std::function<bool(int, int)>& inside)
+{
+    sim::Simulation sim(w, h, bench_params());
+    sim.set_paper(sim::generate_alum(w, h, 2, 0.3f), sim::generate_alum(w, h, 1, 0.02f),
+                  sim::generate_pinning(w, h, 1, 0.35f, 6.f));
+    sim::Stamp stamp(w, h);
+    tbb::parallel_for(0, h, [&](int y) {
+        for (int x = 0; x < w; ++x) {
+            const bool wet = inside(x, y);
+            stamp.water.at(x, y) = wet ? 1.f : 0.f;
+            for (int c = 0; c < 5; ++c)
+                stamp.conc[c].at(x, y) = wet ? 0.5f : 0.f;
+        }
+    });
+    sim.deposit(stamp);
+    for (int i = 0; i < 3; ++i)
+        sim.step();
+    return sim;
+}
+
+Result make(const std::string& name, int w, int h, int threads, double step_seconds, double bytes)
+{
+    Result r;
+    r.name = name;
+    r.width = w;
+    r.height = h;
+    r.threads = threads;
+    r.mlups = double(w) * h / step_seconds / 1e6;
+    r.bytes_per_site = bytes;
+    r.gbps = r.mlups * 1e6 * bytes / 1e9;
+    return r;
+}
+
+Result full_case(int w, int h, int threads, bool quick)
+{
+    sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
+    const double t = time_per_step([&] { sim.step(); }, quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
+    return make("full", w, h, threads, t, sim::bytes_per_site_step());
+}
+
+Result stroke_case(int w, int h, int threads, bool quick)
+{
+    // An ellipse covering 10 % of the frame.
+    const double a = w * 0.3, b = h * 0.1 / (0.3 * M_PI) * 1.0;
+    sim::Simulation sim = wet_simulation(w, h, [&](int x, int y) {
+        const double dx = (x - w / 2.0) / a, dy = (y - h / 2.0) / b;
+        return dx * dx + dy * dy <= 1.0;
+    });
+    const double t = time_per_step([&] { sim.step(); }, quick ? 3 : 5, quick ? 2 : 6);
+    Result r = make("stroke10", w, h, threads, t, sim::bytes_per_site_step());
+    r.note = OIIO::Strutil::fmt::format("  ({:.1f} % wet)", 100.0 * a * b * M_PI / (double(w) * h));
+    return r;
+}
+
+Result lbm_case(int w, int h, int threads, bool quick)
+{
+    // Plain LBM: collision, streaming (no blocking) and the macroscopic update alone.
+    sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
+    sim::State& st = sim.state();
+    st.kappa.fill(0.f);
+    st.pinned.fill(0);
+    sim::Scratch scratch;
+    scratch.reset(w, h, st.channels);
+    sim::WaterLedger ledger;
+    ledger.reset(h);
+    std::vector<sim::Divergence> divergence(h);
+    const sim::InkParams p = sim.params();
+    auto rows = [&](auto&& phase) {
+        tbb::parallel_for(tbb::blocked_range<int>(0, h, 4),
+                          [&](const tbb::blocked_range<int>& r) { phase(sim::Rows{r.begin(), r.end()}); });
+    };
+    const double t = time_per_step([&] {
+        rows([&](sim::Rows r) { sim::collide(st, p, r); });
+        rows([&](sim::Rows r) { sim::stream(st, p, scratch, ledger, r); });
+        std::swap(st.f, scratch.f);
+        rows([&](sim::Rows r) { sim::macroscopic(st, p, ledger, divergence, r); });
+    }, quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
+    double bytes = 0;
+    for (const auto& phase : sim::step_traffic())
+        if (phase.phase == "collide" || phase.phase == "stream" || phase.phase == "macroscopic")
+            bytes += phase.total();
+    return make("lbm", w, h, threads, t, bytes);
+}
+
+/// The CLI on an EXR sequence, with and without writing the output.
+std::vector<Result> e2e_cases(int w, int h, int threads, const std::string& inkplay)
+{
+    namespace fs = OIIO::Filesystem;
+    const std::string dir = fs::temp_directory_path() + "/inkplay-bench-" + std::to_string(::getpid());
+    fs::create_directory(dir);
+    const int frames = 8;
+    std::vector<float> px(size_t(w) * h * 4);
+    for (int n = 1; n <= frames; ++n) {
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const double dx = (x - w * (0.2 + 0.07 * n)) / (0.05 * w), dy = (y - h / 2.0) / (0.1 * h);
+                const float a = dx * dx + dy * dy <= 1 ? 1.f : 0.f;
+                float* p = &px[(size_t(y) * w + x) * 4];
+                p[0] = p[1] = 0.2f * a;
+                p[2] = 0.4f * a;
+                p[3] = a;
+            }
+        OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::HALF);
+        auto out = OIIO::ImageOutput::create("exr");
+        const std::string name = OIIO::Strutil::fmt::format("{}/in.{:04d}.exr", dir, n);
+        out->open(name, spec);
+        out->write_image(OIIO::TypeFloat, px.data());
+        out->close();
+    }
+    std::vector<Result> results;
+    for (bool write : {true, false}) {
+        const std::string cmd = OIIO::Strutil::fmt::format(
+            "'{}' '{}/in.#.exr' -o '{}/out.#.exr' -q --threads {} --set simStepExit=0 --set stepsPerFrame=3{}",
+            inkplay, dir, dir, threads, write ? "" : " --no-output");
+        const std::string quiet = cmd + " 2>/dev/null";  // the blank-paper warning
+        std::vector<double> times;
+        for (int rep = 0; rep < 3; ++rep) {
+            const auto t0 = Clock::now();
+            if (std::system(quiet.c_str()) != 0) {
+                std::fprintf(stderr, "inkplay-bench: failed: %s\n", cmd.c_str());
+                break;
+            }
+            times.push_back(seconds_since(t0) / (frames * 3));
+        }
+        if (times.empty())
+            continue;
+        Result r = make(write ? "e2e" : "e2e_nowrite", w, h, threads, median(times), sim::bytes_per_site_step());
+        r.note = OIIO::Strutil::fmt::format("  ({:.1f} steps/s, EXR {})", 1.0 / median(times),
+                                            write ? "written" : "not written");
+        results.push_back(r);
+    }
+    fs::remove_all(dir);
+    return results;
+}
+
+}  // namespace
+
+std::vector<Result> run_cases(int threads, bool quick, const std::string& inkplay)
+{
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    std::vector<Result> results;
+    const std::vector<std::pair<int, int>> sizes =
+        quick ? std::vector<std::pair<int, int>>{{72, 58}, {192, 108}}
+              : std::vector<std::pair<int, int>>{{720, 576}, {1920, 1080}, {3840, 2160}};
+    for (auto [w, h] : sizes)
+        results.push_back(full_case(w, h, threads, quick));
+    const int sw = quick ? 192 : 1920, sh = quick ? 108 : 1080;
+    results.push_back(stroke_case(sw, sh, threads, quick));
+    results.push_back(lbm_case(quick ? 192 : 3840, quick ? 108 : 2160, threads, quick));
+    for (const Result& r : e2e_cases(sw, sh, threads, inkplay))
+        results.push_back(r);
+    return results;
+}
+
+}  // namespace inkplay::bench

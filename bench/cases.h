@@ -1,0 +1,22 @@
+#pragma once
+// The benchmark cases of issue #4.
+
+#include <string>
+#include <vector>
+
+namespace inkplay::bench {
+
+struct Result {
+    std::string name;  ///< full, stroke10, lbm, e2e, e2e_nowrite
+    int width = 0, height = 0, threads = 0;
+    double mlups = 0;           ///< million site updates per second (median)
+    double bytes_per_site = 0;  ///< per step, from sim/traffic.h
+    double gbps = 0;            ///< mlups * bytes_per_site
+    double stream_gbps = 0;     ///< the in-process triad, real traffic
+    std::string note;
+};
+
+/// Every case at `threads` threads; `inkplay` is the CLI for the end-to-end cases.
+std::vector<Result> run_cases(int threads, bool quick, const std::string& inkplay);
+
+}  // namespace inkplay::bench

@@ -1,0 +1,59 @@
+/// inkplay-bench: speed of the ink step against this machine's memory bandwidth.
+/// Prints, per case: grid, threads, MLUPS of the whole step, bytes/site/step from the
+/// layout's own accounting (sim/traffic.h), achieved GB/s, and its ratio to a STREAM
+/// triad measured first in the same process. Medians over repetitions.
+///
+///   inkplay-bench            a table
+///   inkplay-bench --json     the same as a JSON array
+///   inkplay-bench --quick    small grids, few repetitions (a smoke test)
+
+#include "cases.h"
+#include "stream_triad.h"
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+using namespace inkplay::bench;
+
+int main(int argc, char** argv)
+{
+    bool json = false, quick = false;
+    for (int i = 1; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--json"))
+            json = true;
+        else if (!std::strcmp(argv[i], "--quick"))
+            quick = true;
+        else {
+            std::fprintf(stderr, "usage: inkplay-bench [--json] [--quick]\n");
+            return 64;
+        }
+    }
+    const std::string inkplay = std::string(argv[0]).substr(0, std::string(argv[0]).rfind('/') + 1) + "inkplay";
+    std::vector<Result> results;
+    for (int threads : {1, 2}) {
+        const Bandwidth bw = measure_triad(threads, quick ? 40 : 400, quick ? 3 : 10);
+        for (Result r : run_cases(threads, quick, inkplay)) {
+            r.stream_gbps = bw.real_gbps;
+            results.push_back(r);
+            if (!json)
+                std::printf("%-12s %5dx%-5d threads %d  %8.1f MLUPS  %6.0f B/site  %6.1f GB/s  %4.2f of triad "
+                            "(%5.1f GB/s real, %5.1f STREAM)%s\n",
+                            r.name.c_str(), r.width, r.height, r.threads, r.mlups, r.bytes_per_site, r.gbps,
+                            r.gbps / bw.real_gbps, bw.real_gbps, bw.stream_gbps, r.note.c_str());
+        }
+    }
+    if (json) {
+        std::printf("[\n");
+        for (size_t i = 0; i < results.size(); ++i) {
+            const Result& r = results[i];
+            std::printf("  {\"case\": \"%s\", \"width\": %d, \"height\": %d, \"threads\": %d, \"mlups\": %.3f, "
+                        "\"bytes_per_site\": %.1f, \"gbps\": %.3f, \"stream_gbps\": %.3f}%s\n",
+                        r.name.c_str(), r.width, r.height, r.threads, r.mlups, r.bytes_per_site, r.gbps,
+                        r.stream_gbps, i + 1 < results.size() ? "," : "");
+        }
+        std::printf("]\n");
+    }
+    return 0;
+}

@@ -1,0 +1,40 @@
+#include "sim/traffic.h"
+
+#include "sim/lattice.h"
+
+namespace inkplay::sim {
+
+std::vector<PhaseTraffic> step_traffic(Channels ch)
+{
+    const double f = sizeof(float), q = d2q9::q, nc = ch.count(), mask = 1;
+    // {phase, read, written in place, written to a fresh buffer}
+    auto phase = [](std::string name, double read, double in_place, double fresh) {
+        return PhaseTraffic{std::move(name), read, in_place + fresh, fresh};
+    };
+    return {
+        // s, rho, deposited mask; rho in place, rho_prev fresh (s, f, pf only where water seeps)
+        phase("seep", 2 * f + mask, f, f),
+        // rho (+ neighbour rows), G, A, P, h, glue; kappa and pinned fresh
+        phase("blocking", 6 * f, 0, f + mask),
+        // rho, f; f in place
+        phase("collide", f + q * f, q * f, 0),
+        // kappa, pinned, f (+ neighbour rows); the other lattice fresh
+        phase("stream", f + mask + q * f, 0, q * f),
+        // f; f in place (evaporation); rho, ux, uy fresh
+        phase("macroscopic", q * f, q * f, 3 * f),
+        // rho, rho_prev, ux, uy, pf (+ neighbour rows); pf fresh
+        phase("advect", 4 * f + nc * f, 0, nc * f),
+        // rho, rho_prev, pf, px, h, rho_trim; pf, px, h, rho_trim in place
+        phase("fixture", 2 * f + 2 * nc * f + 2 * f, (2 * nc + 2) * f, 0),
+    };
+}
+
+double bytes_per_site_step(Channels ch)
+{
+    double total = 0;
+    for (const auto& p : step_traffic(ch))
+        total += p.total();
+    return total;
+}
+
+}  // namespace inkplay::sim

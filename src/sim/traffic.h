@@ -1,0 +1,27 @@
+#pragma once
+/// \file traffic.h
+/// The memory traffic of one step, counted from the planes each phase reads and
+/// writes (performance.md "Counting bytes"): every plane read, every plane written,
+/// and one write-allocate for each written plane that is not updated in place.
+/// Neighbour reads of rows still in cache count once.
+
+#include "sim/channels.h"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace inkplay::sim {
+
+struct PhaseTraffic {
+    std::string phase;
+    double read = 0, written = 0, allocated = 0;  ///< bytes per site
+    double total() const { return read + written + allocated; }
+};
+
+/// The phases of Simulation::step() on a fully wet canvas with evaporation.
+std::vector<PhaseTraffic> step_traffic(Channels channels = {});
+/// Their sum: bytes per site per step.
+double bytes_per_site_step(Channels channels = {});
+
+}  // namespace inkplay::sim
