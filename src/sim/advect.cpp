@@ -7,35 +7,51 @@ namespace inkplay::sim {
 
 namespace {
 
-/// Eq. 15 with correct bilinear weights (the thesis' lerp order swaps the vertical
-/// weight). Returns false when the sample point lies within half a cell of a dry
-/// site: then the site keeps its own pigment so none leaks in from outside the
-/// wet area. Dry corners further away are left out and the weights renormalised.
-bool back_trace(const State& st, float bx, float by, int c, float& out)
+/// Eq. 15's sample point, with correct bilinear weights (the thesis' lerp order swaps
+/// the vertical weight). `usable` is false when the point lies within half a cell of a
+/// dry site: then the site keeps its own pigment so none leaks in from outside the wet
+/// area. Dry corners further away are left out and the weights renormalised.
+struct BackTrace {
+    bool usable = false;
+    int count = 0;
+    int x[4], y[4];
+    float weight[4];
+    float total = 0;
+};
+
+BackTrace back_trace(const State& st, float bx, float by)
 {
+    BackTrace t;
     const int x0 = (int)std::floor(bx), y0 = (int)std::floor(by);
     const float tx = bx - float(x0), ty = by - float(y0);
-    float sum = 0.f, weight = 0.f;
     for (int j = 0; j < 4; ++j) {
         const int gx = x0 + (j & 1), gy = y0 + (j >> 1);  // corner on the unwrapped grid
         int cx, cy;
         const bool inside = neighbour(st, gx, gy, 0, 0, cx, cy);
         const float wx = (j & 1) ? tx : 1.f - tx;
         const float wy = (j >> 1) ? ty : 1.f - ty;
-        const float wgt = wx * wy;
         const bool wet = inside && st.rho.row(cy)[cx] > 0.f;
         if (!wet) {
             if (std::fabs(bx - float(gx)) < 0.5f && std::fabs(by - float(gy)) < 0.5f)
-                return false;
+                return t;
             continue;
         }
-        sum += wgt * st.pf[c].row(cy)[cx];
-        weight += wgt;
+        t.x[t.count] = cx;
+        t.y[t.count] = cy;
+        t.weight[t.count] = wx * wy;
+        t.total += wx * wy;
+        ++t.count;
     }
-    if (!(weight > 0.f))
-        return false;
-    out = sum / weight;
-    return true;
+    t.usable = t.total > 0.f;
+    return t;
+}
+
+float sample(const Plane& pf, const BackTrace& t)
+{
+    float sum = 0.f;
+    for (int j = 0; j < t.count; ++j)
+        sum += t.weight[j] * pf.row(t.y[j])[t.x[j]];
+    return sum / t.total;
 }
 
 }  // namespace
@@ -75,11 +91,10 @@ void advect(const State& st, const InkParams& p, Scratch& scratch, Rows rows)
             // MoXi's hindrance: in slow flow the pigment lags behind the water.
             const float speed = std::sqrt(ux[x] * ux[x] + uy[x] * uy[x]);
             const float hinder = lerpf(1.f, p.gamma, smoothstep(0.f, p.varsigma, speed));
+            const BackTrace trace = back_trace(st, bx, by);
             for (int c = 0; c < nc; ++c) {
                 const float own = st.pf[c].row(y)[x];
-                float traced = own;
-                if (!back_trace(st, bx, by, c, traced))
-                    traced = own;
+                const float traced = trace.usable ? sample(st.pf[c], trace) : own;
                 scratch.pf[c].row(y)[x] = lerpf(traced, own, hinder);
             }
         }

@@ -1,11 +1,33 @@
 #include "sim/math.h"
 #include "sim/phases.h"
 
+#include <vector>
+
 namespace inkplay::sim {
+
+namespace {
+
+/// Eq. 9 for one link: the link's kappa is the mean of its two sites, clamped to
+/// [0, 1] so that both weights stay non-negative; water bounced by a pinning site
+/// loses epsilon_b (MoXi's boundary evaporation, which darkens the stain's edge).
+/// `loss` receives what evaporated.
+inline float pull(float kappa_here, float kappa_there, float pinned_link, float f_back, float f_from,
+                  float epsilon_b, float& loss)
+{
+    const float kbar = clampf(0.5f * (kappa_here + kappa_there), 0.f, 1.f);
+    const float bounced = kbar * f_back;
+    loss = epsilon_b * bounced * pinned_link;  // pinned_link is 0 or 1: no branch, same bits
+    return (bounced - loss) + (1.f - kbar) * f_from;
+}
+
+}  // namespace
 
 void stream(const State& st, const InkParams& p, Scratch& scratch, WaterLedger& ledger, Rows rows)
 {
-    const int width = st.width();
+    const int width = st.width(), height = st.height();
+    const float epsilon_b = p.epsilon_b;  // a local: the compiler cannot prove p is not written
+    std::vector<float> loss_buffer(width);
+    float* loss = loss_buffer.data();
     for (int y = rows.y0; y < rows.y1; ++y) {
         const float* kappa = st.kappa.row(y);
         const std::uint8_t* pinned = st.pinned.row(y);
@@ -15,29 +37,37 @@ void stream(const State& st, const InkParams& p, Scratch& scratch, WaterLedger& 
             const int k = d2q9::opposite[i];
             const float* fk = st.f[k].row(y);
             float* out = scratch.f[i].row(y);
-            for (int x = 0; x < width; ++x) {
-                int sx, sy;
-                const bool inside = neighbour(st, x, y, -d2q9::ex[i], -d2q9::ey[i], sx, sy);
-                // Eq. 9: the link's kappa is the mean of its two sites, clamped to
-                // [0, 1] so that both weights stay non-negative. The frame's edge is
-                // a closed wall (full bounce-back), so no water leaves the canvas.
-                float kbar = 1.f, from_neighbour = 0.f;
-                bool pinned_link = false;
-                if (inside) {
-                    kbar = clampf(0.5f * (kappa[x] + st.kappa.row(sy)[sx]), 0.f, 1.f);
-                    pinned_link = pinned[x] || st.pinned.row(sy)[sx];
-                    from_neighbour = (1.f - kbar) * st.f[i].row(sy)[sx];
-                }
-                float bounced = kbar * fk[x];
-                if (pinned_link && p.epsilon_b > 0.f) {
-                    // Boundary evaporation: water bounced by a pinning site loses
-                    // epsilon_b (MoXi), which darkens the stain's edge.
-                    const float loss = p.epsilon_b * bounced;
-                    bounced -= loss;
-                    lost += loss;
-                }
-                out[x] = bounced + from_neighbour;
+            // Sites whose source x - e_i is inside the canvas on every side take the
+            // fast loop; the rest (the canvas edge, a closed wall with full
+            // bounce-back, or a periodic seam) the general one.
+            const int sy = y - d2q9::ey[i];
+            const bool row_inside = sy >= 0 && sy < height && !st.periodic;
+            const int x0 = row_inside ? std::max(0, d2q9::ex[i]) : width;
+            const int x1 = row_inside ? std::min(width, width + d2q9::ex[i]) : width;
+            if (x0 < x1) {
+                const int dx = d2q9::ex[i];
+                const float* kappa_s = st.kappa.row(sy) - dx;
+                const std::uint8_t* pinned_s = st.pinned.row(sy) - dx;
+                const float* fi_s = st.f[i].row(sy) - dx;
+                for (int x = x0; x < x1; ++x)
+                    out[x] = pull(kappa[x], kappa_s[x], float(pinned[x] | pinned_s[x]), fk[x], fi_s[x], epsilon_b,
+                                  loss[x]);
             }
+            for (int x = 0; x < width; ++x) {
+                if (x >= x0 && x < x1)
+                    continue;
+                int sx, sy2;
+                if (neighbour(st, x, y, -d2q9::ex[i], -d2q9::ey[i], sx, sy2)) {
+                    const float pinned_link = float(pinned[x] | st.pinned.row(sy2)[sx]);
+                    out[x] = pull(kappa[x], st.kappa.row(sy2)[sx], pinned_link, fk[x], st.f[i].row(sy2)[sx],
+                                  epsilon_b, loss[x]);
+                } else {
+                    out[x] = fk[x];  // a wall: everything bounces, nothing evaporates
+                    loss[x] = 0.f;
+                }
+            }
+            for (int x = 0; x < width; ++x)  // in site order: the ledger is deterministic
+                lost += loss[x];
         }
         ledger.boundary[y] = lost;
     }
