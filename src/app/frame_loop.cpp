@@ -4,6 +4,7 @@
 #include "app/frame_source.h"
 #include "app/ink_params.h"
 #include "app/keyboard.h"
+#include "app/memory_estimate.h"
 #include "app/thumbnail.h"
 #include "app/paper_setup.h"
 #include "color/color_pipeline.h"
@@ -49,12 +50,6 @@ void refuse_overwriting_inputs(const io::InputSpec& input, const std::vector<io:
     }
 }
 
-std::string describe_bytes(double bytes)
-{
-    if (bytes >= 1 << 30)
-        return format("{:.1f} GB", bytes / (1 << 30));
-    return format("{:.0f} MB", bytes / (1 << 20));
-}
 
 }  // namespace
 
@@ -94,11 +89,12 @@ void run_job(const Job& job, Reporter& reporter)
     sim::FramePixels first_pixels = source.read(*first->input);
     const int width = first_pixels.rgb[0].width(), height = first_pixels.rgb[0].height();
 
-    const double sim_bytes = double(sim::Simulation::bytes_per_site()) * width * height;
-    const double io_bytes = double(width) * height * sizeof(float) * (4 /*read*/ + 8 /*stamp*/ + 4 /*render*/ + 8);
-    reporter.info(format("inkplay: {}x{} sites, {} frames, memory about {} ({} B/site for the simulation)", width,
-                         height, schedule.size(), describe_bytes(sim_bytes + io_bytes),
-                         sim::Simulation::bytes_per_site()));
+    const int input_channels = 3 + (first_pixels.alpha ? 1 : 0) + (first_pixels.water ? 1 : 0)
+                               + (first_pixels.glue ? 1 : 0);
+    const MemoryEstimate memory =
+        estimate_memory(width, height, input_channels, sink.channel_count(), sink.bytes_per_channel());
+    reporter.info(format("inkplay: {}x{} sites, {} frames, {}; {} B/site for the simulation", width, height,
+                         schedule.size(), memory.describe(), sim::Simulation::bytes_per_site()));
     reporter.info(format("colour: {} -> {} (working) -> {}, config {}",
                          colour.space_for(params.text("inputColorSpace"), *first->input), colour.working_space(),
                          sink.output_space(), colour.config_path()));

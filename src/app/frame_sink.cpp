@@ -30,6 +30,19 @@ FrameSink::FrameSink(const config::ParamSet& params, const color::ColorPipeline&
     m_output_space = colour.space_for(params.text("outputColorSpace"), sample);
 }
 
+int FrameSink::channel_count() const
+{
+    int n = 4;
+    for (const auto& name : m_aovs)
+        n += int(sim::aov(sim::State(1, 1), name).planes.size());
+    return n;
+}
+
+int FrameSink::bytes_per_channel() const
+{
+    return m_options.data_type == "uint8" ? 1 : m_options.data_type == "float" ? 4 : 2;
+}
+
 std::string FrameSink::name_for(int output_number) const { return io::format_frame(m_pattern, output_number); }
 
 std::string FrameSink::write(const sim::State& state, const sim::InkParams& params, int output_number) const
