@@ -120,19 +120,18 @@ Result lbm_case(int w, int h, int threads, bool quick)
     st.pinned.fill(0);
     sim::Scratch scratch;
     scratch.reset(w, h, st.channels);
-    sim::WaterLedger ledger;
-    ledger.reset(h);
-    std::vector<sim::Divergence> divergence(h);
     const sim::InkParams p = sim.params();
-    auto rows = [&](auto&& phase) {
-        tbb::parallel_for(tbb::blocked_range<int>(0, h, 4),
-                          [&](const tbb::blocked_range<int>& r) { phase(sim::Rows{r.begin(), r.end()}); });
+    auto rows = [&](auto&& phase) {  // bands of 16 rows, as the tile scheduler cuts them
+        tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& r) {
+            sim::TileBooks books;
+            phase(sim::Tile{0, w, r.begin(), r.end()}, books);
+        });
     };
     const double t = time_per_step([&] {
-        rows([&](sim::Rows r) { sim::collide(st, p, r); });
-        rows([&](sim::Rows r) { sim::stream(st, p, scratch, ledger, r); });
+        rows([&](sim::Tile t, sim::TileBooks&) { sim::collide(st, p, t); });
+        rows([&](sim::Tile t, sim::TileBooks& b) { sim::stream(st, p, scratch, t, b); });
         std::swap(st.f, scratch.f);
-        rows([&](sim::Rows r) { sim::macroscopic(st, p, ledger, divergence, r); });
+        rows([&](sim::Tile t, sim::TileBooks& b) { sim::macroscopic(st, p, t, b); });
     }, quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
     double bytes = 0;
     for (const auto& phase : sim::step_traffic())

@@ -4,7 +4,7 @@ include(doctest)
 # Unit tests: doctest, one file per unit under test.
 add_executable(inkplay-unit
   unit/main.cpp
-  unit/sim_conservation_test.cpp unit/sim_flow_test.cpp unit/sim_effects_test.cpp unit/sim_determinism_test.cpp
+  unit/sim_conservation_test.cpp unit/sim_flow_test.cpp unit/sim_effects_test.cpp unit/sim_determinism_test.cpp unit/sim_tiles_test.cpp
   unit/thumbnail_test.cpp unit/config_test.cpp unit/color_test.cpp unit/sequence_test.cpp unit/frame_io_test.cpp)
 target_link_libraries(inkplay-unit PRIVATE inkplay_app doctest::doctest)
 target_compile_definitions(inkplay-unit PRIVATE INKPLAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

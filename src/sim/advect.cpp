@@ -56,15 +56,15 @@ float sample(const Plane& pf, const BackTrace& t)
 
 }  // namespace
 
-void advect(const State& st, const InkParams& p, Scratch& scratch, Rows rows)
+void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile)
 {
-    const int width = st.width(), nc = st.channels.count();
-    for (int y = rows.y0; y < rows.y1; ++y) {
+    const int nc = st.channels.count();
+    for (int y = tile.y0; y < tile.y1; ++y) {
         const float* rho = st.rho.row(y);
         const float* rho_prev = st.rho_prev.row(y);
         const float* ux = st.ux.row(y);
         const float* uy = st.uy.row(y);
-        for (int x = 0; x < width; ++x) {
+        for (int x = tile.x0; x < tile.x1; ++x) {
             if (!(rho[x] > 0.f)) {
                 for (int c = 0; c < nc; ++c)
                     scratch.pf[c].row(y)[x] = st.pf[c].row(y)[x];

@@ -5,16 +5,15 @@
 
 namespace inkplay::sim {
 
-void blocking(State& st, const InkParams& p, Rows rows)
+void blocking(State& st, const InkParams& p, Tile tile)
 {
-    const int width = st.width();
     const int glue = st.channels.glue();
     const float sqrt2 = 1.41421356f;
     // Rho of the i-th neighbour, 0 outside a closed canvas.
     auto rho_at = [&](int x, int y, int i, int& nx, int& ny) {
         return neighbour(st, x, y, d2q9::ex[i], d2q9::ey[i], nx, ny) ? st.rho.row(ny)[nx] : 0.f;
     };
-    for (int y = rows.y0; y < rows.y1; ++y) {
+    for (int y = tile.y0; y < tile.y1; ++y) {
         const float* rho = st.rho.row(y);
         const float* G = st.grain.row(y);
         const float* A = st.alum.row(y);
@@ -23,7 +22,7 @@ void blocking(State& st, const InkParams& p, Rows rows)
         const float* g = st.pf[glue].row(y);
         float* kappa = st.kappa.row(y);
         std::uint8_t* pinned = st.pinned.row(y);
-        for (int x = 0; x < width; ++x) {
+        for (int x = tile.x0; x < tile.x1; ++x) {
             bool pin = false;
             if (!(rho[x] > 0.f)) {
                 // Eq. 13. A dry site has no glue of its own: the glue that decides its

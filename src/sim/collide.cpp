@@ -5,12 +5,11 @@
 
 namespace inkplay::sim {
 
-void collide(State& st, const InkParams& p, Rows rows)
+void collide(State& st, const InkParams& p, Tile tile)
 {
-    const int width = st.width();
-    for (int y = rows.y0; y < rows.y1; ++y) {
+    for (int y = tile.y0; y < tile.y1; ++y) {
         const float* rho_row = st.rho.row(y);
-        for (int x = 0; x < width; ++x) {
+        for (int x = tile.x0; x < tile.x1; ++x) {
             const float rho = rho_row[x];
             if (!(rho > 0.f))
                 continue;  // a dry site has nothing to relax

@@ -4,15 +4,15 @@
 
 namespace inkplay::sim {
 
-void deposit(State& st, const InkParams& p, const Stamp& stamp, Rows rows)
+void deposit(State& st, const InkParams& p, const Stamp& stamp, Tile tile, TileBooks& books)
 {
-    const int width = st.width(), nc = st.channels.count();
-    for (int y = rows.y0; y < rows.y1; ++y) {
+    const int nc = st.channels.count();
+    for (int y = tile.y0; y < tile.y1; ++y) {
         const float* water = stamp.water.row(y);
         const float* rho = st.rho.row(y);
         float* s = st.s.row(y);
         std::uint8_t* deposited = st.deposited.row(y);
-        for (int x = 0; x < width; ++x) {
+        for (int x = tile.x0; x < tile.x1; ++x) {
             if (!(water[x] > 0.f))
                 continue;
             // Thesis 4.3.1: paper receptivity; wet paper takes up only base_mask.
@@ -26,6 +26,7 @@ void deposit(State& st, const InkParams& p, const Stamp& stamp, Rows rows)
             }
             s[x] = after;
             deposited[x] = 1;
+            books.water = true;
         }
     }
 }

@@ -19,15 +19,15 @@ float fixture_rate(float rho_prev, float rho, float glue, const InkParams& p)
     return std::min(F, 1.f);
 }
 
-void fixture(State& st, const InkParams& p, Rows rows)
+void fixture(State& st, const InkParams& p, Tile tile)
 {
-    const int width = st.width(), nc = st.channels.count();
+    const int nc = st.channels.count();
     const int glue = st.channels.glue(), alpha = st.channels.alpha();
-    for (int y = rows.y0; y < rows.y1; ++y) {
+    for (int y = tile.y0; y < tile.y1; ++y) {
         const float* rho = st.rho.row(y);
         const float* rho_prev = st.rho_prev.row(y);
         float* h = st.h.row(y);
-        for (int x = 0; x < width; ++x) {
+        for (int x = tile.x0; x < tile.x1; ++x) {
             if (!(rho_prev[x] > 0.f) && !(rho[x] > 0.f))
                 continue;  // never wet this step: nothing in the flow layer
             const float F = fixture_rate(rho_prev[x], rho[x], st.pf[glue].row(y)[x], p);

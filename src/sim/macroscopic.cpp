@@ -6,14 +6,12 @@
 
 namespace inkplay::sim {
 
-void macroscopic(State& st, const InkParams& p, WaterLedger& ledger,
-                 std::vector<Divergence>& divergence, Rows rows)
+void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books)
 {
-    const int width = st.width();
-    for (int y = rows.y0; y < rows.y1; ++y) {
+    for (int y = tile.y0; y < tile.y1; ++y) {
         double evaporated = 0.0;
-        Divergence first;
-        for (int x = 0; x < width; ++x) {
+        bool water = false;
+        for (int x = tile.x0; x < tile.x1; ++x) {
             float rho = 0.f, mx = 0.f, my = 0.f;
             for (int i = 0; i < d2q9::q; ++i) {  // eq. 3 and 4
                 const float fi = st.f[i].row(y)[x];
@@ -24,9 +22,8 @@ void macroscopic(State& st, const InkParams& p, WaterLedger& ledger,
             float ux = mx / p.rho0, uy = my / p.rho0;
             const float speed = std::sqrt(ux * ux + uy * uy);
             // Guard: NaN and infinity fail every comparison, so test for "not good".
-            if (!first.found && !(rho >= kNegativeDensityTolerance && speed <= kDivergedLatticeSpeed)) {
-                first = {true, x, y, rho, speed};
-            }
+            if (!books.divergence.found && !(rho >= kNegativeDensityTolerance && speed <= kDivergedLatticeSpeed))
+                books.divergence = {true, x, y, rho, speed};
             if (rho > 0.f && p.epsilon_s > 0.f) {
                 // Surface evaporation, never below zero; every f_i shrinks alike, so the
                 // velocity is unchanged.
@@ -42,11 +39,13 @@ void macroscopic(State& st, const InkParams& p, WaterLedger& ledger,
             // Thesis 5.1: the lattice velocity is clamped, the stored one is scaled.
             clamp_speed(ux, uy, kMaxLatticeSpeed);
             st.rho.row(y)[x] = rho;
+            for (int i = 0; i < d2q9::q; ++i)  // even a stray f keeps the tile awake
+                water |= st.f[i].row(y)[x] != 0.f;
             st.ux.row(y)[x] = p.speed_scale * ux;
             st.uy.row(y)[x] = p.speed_scale * uy;
         }
-        ledger.surface[y] = evaporated;
-        divergence[y] = first;
+        books.surface += evaporated;
+        books.water |= water;
     }
 }
 

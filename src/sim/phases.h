@@ -1,9 +1,10 @@
 #pragma once
 /// \file phases.h
 /// The phases of one step (model.md "One simulation step, in order"). Each is a
-/// function over a band of rows [y0, y1) that reads planes of the step before and
-/// writes its own planes only, so any split of the rows over threads gives the same
-/// bits. Simulation::step() runs them in order.
+/// function over one tile that reads planes of the phase before and writes its own
+/// tile's sites only, so any tiling and any order of tiles over threads gives the
+/// same bits. Simulation::step() runs them in order over the tiles that have water
+/// near them (see simulation.h).
 
 #include "sim/params.h"
 #include "sim/stamp.h"
@@ -15,8 +16,9 @@
 
 namespace inkplay::sim {
 
-struct Rows {
-    int y0, y1;
+/// A rectangle of sites [x0, x1) x [y0, y1): the unit of work.
+struct Tile {
+    int x0, x1, y0, y1;
 };
 
 /// Double buffers the pull phases write into before they are swapped in.
@@ -26,37 +28,38 @@ struct Scratch {
     void reset(int width, int height, Channels channels);
 };
 
-/// Per-row accounting of water removed by evaporation, summed in row order.
-struct WaterLedger {
-    std::vector<double> surface;   ///< epsilon_s, per row
-    std::vector<double> boundary;  ///< epsilon_b, per row
-    void reset(int height) { surface.assign(height, 0.0); boundary.assign(height, 0.0); }
-};
-
-/// A site where the numbers left the model's domain (see guard in step.cpp).
+/// A site where the numbers left the model's domain (the guard of macroscopic()).
 struct Divergence {
     bool found = false;
     int x = 0, y = 0;
     float rho = 0, speed = 0;
 };
 
+/// What the phases report about one tile in one step; Simulation adds the tiles up
+/// in tile order, so the sums do not depend on the threads.
+struct TileBooks {
+    double surface = 0;     ///< water removed by epsilon_s
+    double boundary = 0;    ///< water removed by epsilon_b
+    Divergence divergence;  ///< the tile's first bad site, row by row
+    bool water = false;     ///< any water left in the tile (s, rho or a distribution)
+};
+
 /// 1. Deposit: stamp masked by receptivity max(1 - rho/lambda, m) onto the surface.
-void deposit(State& st, const InkParams& p, const Stamp& stamp, Rows rows);
+void deposit(State& st, const InkParams& p, const Stamp& stamp, Tile tile, TileBooks& books);
 /// 2. Seep (eq. 7-8) and the deposited sites' imposed velocity; saves rho_prev.
-void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity_field, Rows rows);
+void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity_field, Tile tile, TileBooks& books);
 /// 3. Blocking (eq. 10) and pinning sites (eq. 13).
-void blocking(State& st, const InkParams& p, Rows rows);
+void blocking(State& st, const InkParams& p, Tile tile);
 /// 4. BGK collision in place with psi (eq. 1, 11, 12).
-void collide(State& st, const InkParams& p, Rows rows);
+void collide(State& st, const InkParams& p, Tile tile);
 /// 5. Streaming with partial bounce-back (eq. 9) into scratch.f.
-void stream(const State& st, const InkParams& p, Scratch& scratch, WaterLedger& ledger, Rows rows);
+void stream(const State& st, const InkParams& p, Scratch& scratch, Tile tile, TileBooks& books);
 /// 6. Macroscopic update from st.f: rho, u, surface evaporation, speed clamp.
-void macroscopic(State& st, const InkParams& p, WaterLedger& ledger,
-                 std::vector<Divergence>& divergence, Rows rows);
+void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books);
 /// 7. Pigment advection (eq. 14-15 and MoXi's hindrance) into scratch.pf.
-void advect(const State& st, const InkParams& p, Scratch& scratch, Rows rows);
+void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
 /// 8. Fixture (MoXi): flow pigment settles as the water leaves.
-void fixture(State& st, const InkParams& p, Rows rows);
+void fixture(State& st, const InkParams& p, Tile tile);
 /// The fraction of flow pigment a site fixes this step (MoXi's procedure).
 float fixture_rate(float rho_prev, float rho, float glue, const InkParams& p);
 

@@ -3,15 +3,15 @@
 
 namespace inkplay::sim {
 
-void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity_field, Rows rows)
+void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity_field, Tile tile, TileBooks& books)
 {
-    const int width = st.width(), nc = st.channels.count();
+    const int nc = st.channels.count();
     const bool impose = velocity_field || p.initial_velocity[0] != 0.f || p.initial_velocity[1] != 0.f;
-    for (int y = rows.y0; y < rows.y1; ++y) {
+    for (int y = tile.y0; y < tile.y1; ++y) {
         float* s = st.s.row(y);
         float* rho_row = st.rho.row(y);
         std::uint8_t* deposited = st.deposited.row(y);
-        for (int x = 0; x < width; ++x) {
+        for (int x = tile.x0; x < tile.x1; ++x) {
             float rho = rho_row[x];
             // Eq. 7: the fibres take what they have room for.
             const float phi = clampf(s[x], 0.f, p.pi - rho);
@@ -42,6 +42,8 @@ void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity_fi
             }
             rho_row[x] = rho;
             st.rho_prev.row(y)[x] = rho;
+            if (s[x] != 0.f)
+                books.water = true;  // the surface still feeds this tile
         }
     }
 }

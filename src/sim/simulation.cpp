@@ -29,8 +29,27 @@ Simulation::Simulation(State state, const InkParams& params)
     : m_state(std::move(state)), m_params(params)
 {
     m_scratch.reset(m_state.width(), m_state.height(), m_state.channels);
-    m_ledger.reset(m_state.height());
-    m_divergence.resize(m_state.height());
+    set_tiling(kTileWidth, kTileHeight);
+}
+
+void Simulation::set_tiling(int tile_width, int tile_height, bool skip_dry)
+{
+    const int w = m_state.width(), h = m_state.height();
+    tile_width = std::max(1, tile_width);
+    tile_height = std::max(1, tile_height);
+    m_tiles_x = (w + tile_width - 1) / tile_width;
+    m_tiles_y = (h + tile_height - 1) / tile_height;
+    m_tiles.clear();
+    m_all.clear();
+    for (int ty = 0; ty < m_tiles_y; ++ty)
+        for (int tx = 0; tx < m_tiles_x; ++tx) {
+            m_all.push_back(int(m_tiles.size()));
+            m_tiles.push_back({tx * tile_width, std::min(w, (tx + 1) * tile_width), ty * tile_height,
+                               std::min(h, (ty + 1) * tile_height)});
+        }
+    m_books.assign(m_tiles.size(), {});
+    m_skip_dry = skip_dry;
+    m_rescan = true;
 }
 
 void Simulation::set_paper(Plane grain, Plane alum, Plane pinning)
@@ -40,19 +59,68 @@ void Simulation::set_paper(Plane grain, Plane alum, Plane pinning)
     m_state.pinning = std::move(pinning);
 }
 
-template <typename Phase> void Simulation::for_rows(Phase&& phase)
+template <typename Phase> void Simulation::for_tiles(const std::vector<int>& tiles, Phase&& phase)
 {
-    // Each phase writes only its own rows' sites from planes it does not write, so
-    // the split does not change a bit of the result.
-    tbb::parallel_for(tbb::blocked_range<int>(0, m_state.height(), 4),
-                      [&](const tbb::blocked_range<int>& r) { phase(Rows{r.begin(), r.end()}); });
+    // Each phase writes only its own tile's sites from planes it does not write, so
+    // neither the tiling nor the order of tiles changes a bit of the result.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i)
+            phase(m_tiles[tiles[i]], m_books[tiles[i]]);
+    });
+}
+
+void Simulation::scan_for_water()
+{
+    const State& st = m_state;
+    m_water_now.assign(m_tiles.size(), 0);
+    tbb::parallel_for(size_t(0), m_tiles.size(), [&](size_t t) {
+        const Tile& tile = m_tiles[t];
+        bool water = false;
+        for (int y = tile.y0; y < tile.y1 && !water; ++y)
+            for (int x = tile.x0; x < tile.x1 && !water; ++x) {
+                water = st.s.at(x, y) != 0.f || st.rho.at(x, y) != 0.f || st.deposited.at(x, y);
+                for (int i = 0; i < d2q9::q; ++i)
+                    water |= st.f[i].at(x, y) != 0.f || m_scratch.f[i].at(x, y) != 0.f;
+            }
+        m_water_now[t] = water;
+    });
+    m_water_before = m_water_now;
+    m_rescan = false;
+}
+
+void Simulation::plan_step()
+{
+    if (m_rescan)
+        scan_for_water();
+    if (!m_skip_dry) {
+        m_active = m_all;
+        return;
+    }
+    m_active.clear();
+    for (int ty = 0; ty < m_tiles_y; ++ty)
+        for (int tx = 0; tx < m_tiles_x; ++tx) {
+            bool near_water = false;
+            for (int ny = std::max(0, ty - 1); ny <= std::min(m_tiles_y - 1, ty + 1) && !near_water; ++ny)
+                for (int nx = std::max(0, tx - 1); nx <= std::min(m_tiles_x - 1, tx + 1); ++nx) {
+                    const int n = ny * m_tiles_x + nx;
+                    near_water |= m_water_now[n] || m_water_before[n];
+                }
+            if (near_water)
+                m_active.push_back(ty * m_tiles_x + tx);
+        }
 }
 
 void Simulation::deposit(const Stamp& stamp)
 {
     if (stamp.width() != m_state.width() || stamp.height() != m_state.height())
         throw Error(ErrorKind::internal, "stamp size differs from the simulation");
-    for_rows([&](Rows rows) { sim::deposit(m_state, m_params, stamp, rows); });
+    if (m_rescan)
+        scan_for_water();
+    for (auto& b : m_books)
+        b = {};
+    for_tiles(m_all, [&](Tile tile, TileBooks& books) { sim::deposit(m_state, m_params, stamp, tile, books); });
+    for (size_t t = 0; t < m_tiles.size(); ++t)
+        m_water_now[t] |= m_books[t].water;
     m_pending_velocity = stamp.velocity;
 }
 
@@ -60,41 +128,53 @@ void Simulation::step()
 {
     State& st = m_state;
     const InkParams& p = m_params;
+    plan_step();
+    for (int t : m_active)
+        m_books[t] = {};
     const std::array<Plane, 2>* velocity = m_pending_velocity ? &*m_pending_velocity : nullptr;
-    for_rows([&](Rows rows) { seep(st, p, velocity, rows); });
+    for_tiles(m_active, [&](Tile tile, TileBooks& books) { seep(st, p, velocity, tile, books); });
     m_pending_velocity.reset();
-    for_rows([&](Rows rows) { blocking(st, p, rows); });
-    for_rows([&](Rows rows) { collide(st, p, rows); });
-    for_rows([&](Rows rows) { stream(st, p, m_scratch, m_ledger, rows); });
+    for_tiles(m_active, [&](Tile tile, TileBooks&) { blocking(st, p, tile); });
+    for_tiles(m_active, [&](Tile tile, TileBooks&) { collide(st, p, tile); });
+    for_tiles(m_active, [&](Tile tile, TileBooks& books) { stream(st, p, m_scratch, tile, books); });
     std::swap(st.f, m_scratch.f);
-    for_rows([&](Rows rows) { macroscopic(st, p, m_ledger, m_divergence, rows); });
+    for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, tile, books); });
     check_divergence();
-    for_rows([&](Rows rows) { advect(st, p, m_scratch, rows); });
+    for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
     std::swap(st.pf, m_scratch.pf);
-    for_rows([&](Rows rows) { fixture(st, p, rows); });
+    for_tiles(m_active, [&](Tile tile, TileBooks&) { fixture(st, p, tile); });
     ++st.step;
 
+    // The books, in tile order: deterministic sums whatever the threads did.
     m_evaporation = {};
-    for (int y = 0; y < st.height(); ++y) {  // fixed order: deterministic sums
-        m_evaporation.surface += m_ledger.surface[y];
-        m_evaporation.boundary += m_ledger.boundary[y];
+    m_water_before = m_water_now;
+    std::fill(m_water_now.begin(), m_water_now.end(), 0);
+    for (int t : m_active) {  // m_active is in tile order
+        m_evaporation.surface += m_books[t].surface;
+        m_evaporation.boundary += m_books[t].boundary;
+        m_water_now[t] = m_books[t].water;
     }
+    m_last_active = int(m_active.size());
 }
 
 void Simulation::check_divergence() const
 {
-    for (const Divergence& d : m_divergence) {
-        if (!d.found)
-            continue;
-        char buf[512];
-        std::snprintf(buf, sizeof buf,
-                      "the simulation diverged at step %lld, site (%d, %d): rho = %g, lattice |u| = %g "
-                      "(limits: rho >= %g, |u| <= %g). Likely cause: omega = %g too close to 2, or "
-                      "initialVelocity / speedScale too large",
-                      m_state.step + 1, d.x, d.y, d.rho, d.speed, kNegativeDensityTolerance,
-                      kDivergedLatticeSpeed, m_params.omega);
-        throw Error(ErrorKind::numerical, buf);
+    const Divergence* first = nullptr;  // the first bad site in row-major order
+    for (int t : m_active) {
+        const Divergence& d = m_books[t].divergence;
+        if (d.found && (!first || d.y < first->y || (d.y == first->y && d.x < first->x)))
+            first = &d;
     }
+    if (!first)
+        return;
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "the simulation diverged at step %lld, site (%d, %d): rho = %g, lattice |u| = %g "
+                  "(limits: rho >= %g, |u| <= %g). Likely cause: omega = %g too close to 2, or "
+                  "initialVelocity / speedScale too large",
+                  m_state.step + 1, first->x, first->y, first->rho, first->speed, kNegativeDensityTolerance,
+                  kDivergedLatticeSpeed, m_params.omega);
+    throw Error(ErrorKind::numerical, buf);
 }
 
 double Simulation::total_water() const

@@ -1,6 +1,13 @@
 #pragma once
 /// \file simulation.h
 /// The ink model's front door: a State, the parameters, and step().
+///
+/// The tile scheduler: the canvas is cut into tiles; each phase runs over the tiles
+/// in parallel (TBB), and a tile is left out of a step when neither it nor any of its
+/// eight neighbours held water at the end of the last two steps: then every phase
+/// would leave it exactly as it is (both double buffers hold zeros there), so the
+/// cost of a step follows the wet area. Results do not depend on the tiling, on
+/// skipping, or on the threads (tested).
 
 #include "sim/params.h"
 #include "sim/phases.h"
@@ -33,7 +40,19 @@ public:
     void step();
 
     const State& state() const { return m_state; }
-    State& state() { return m_state; }
+    /// Mutable access (tests, resumed runs): the next step rescans every tile for water.
+    State& state()
+    {
+        m_rescan = true;
+        return m_state;
+    }
+
+    /// Tiles of tile_width x tile_height sites (the last row and column of tiles may be
+    /// smaller); with skip_dry false every tile runs every step (the reference path).
+    void set_tiling(int tile_width, int tile_height, bool skip_dry = true);
+    int tile_count() const { return int(m_tiles.size()); }
+    /// Tiles the last step ran.
+    int active_tiles() const { return m_last_active; }
     const InkParams& params() const { return m_params; }
     const Evaporation& last_evaporation() const { return m_evaporation; }
 
@@ -43,17 +62,29 @@ public:
     /// Bytes per site of the whole allocation (state + scratch), for the RAM estimate.
     static size_t bytes_per_site(Channels channels = {});
 
+    /// Default tile size: wide rows for streaming, at least ~8 tiles per thread at HD.
+    static constexpr int kTileWidth = 128, kTileHeight = 16;
+
 private:
-    template <typename Phase> void for_rows(Phase&& phase);
+    template <typename Phase> void for_tiles(const std::vector<int>& tiles, Phase&& phase);
+    void plan_step();
+    void scan_for_water();
     void check_divergence() const;
 
     State m_state;
     InkParams m_params;
     Scratch m_scratch;
-    WaterLedger m_ledger;
-    std::vector<Divergence> m_divergence;
     std::optional<std::array<Plane, 2>> m_pending_velocity;
     Evaporation m_evaporation;
+
+    std::vector<Tile> m_tiles;
+    int m_tiles_x = 0, m_tiles_y = 0;
+    bool m_skip_dry = true;
+    bool m_rescan = true;
+    std::vector<TileBooks> m_books;
+    std::vector<std::uint8_t> m_water_now, m_water_before;  ///< per tile, end of the last two steps
+    std::vector<int> m_active, m_all;
+    int m_last_active = 0;
 };
 
 }  // namespace inkplay::sim

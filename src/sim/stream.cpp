@@ -22,28 +22,27 @@ inline float pull(float kappa_here, float kappa_there, float pinned_link, float 
 
 }  // namespace
 
-void stream(const State& st, const InkParams& p, Scratch& scratch, WaterLedger& ledger, Rows rows)
+void stream(const State& st, const InkParams& p, Scratch& scratch, Tile tile, TileBooks& books)
 {
     const int width = st.width(), height = st.height();
     const float epsilon_b = p.epsilon_b;  // a local: the compiler cannot prove p is not written
     std::vector<float> loss_buffer(width);
     float* loss = loss_buffer.data();
-    for (int y = rows.y0; y < rows.y1; ++y) {
+    for (int y = tile.y0; y < tile.y1; ++y) {
         const float* kappa = st.kappa.row(y);
         const std::uint8_t* pinned = st.pinned.row(y);
-        double lost = 0.0;
-        std::copy_n(st.f[0].row(y), width, scratch.f[0].row(y));  // rest particles stay
+        std::copy(st.f[0].row(y) + tile.x0, st.f[0].row(y) + tile.x1, scratch.f[0].row(y) + tile.x0);  // rest
         for (int i = 1; i < d2q9::q; ++i) {
             const int k = d2q9::opposite[i];
             const float* fk = st.f[k].row(y);
             float* out = scratch.f[i].row(y);
-            // Sites whose source x - e_i is inside the canvas on every side take the
-            // fast loop; the rest (the canvas edge, a closed wall with full
-            // bounce-back, or a periodic seam) the general one.
+            // Sites whose source x - e_i is inside the canvas take the fast loop; the
+            // rest (the canvas edge, a closed wall with full bounce-back, or a
+            // periodic seam) the general one.
             const int sy = y - d2q9::ey[i];
             const bool row_inside = sy >= 0 && sy < height && !st.periodic;
-            const int x0 = row_inside ? std::max(0, d2q9::ex[i]) : width;
-            const int x1 = row_inside ? std::min(width, width + d2q9::ex[i]) : width;
+            const int x0 = row_inside ? std::max(tile.x0, d2q9::ex[i]) : tile.x1;
+            const int x1 = row_inside ? std::min(tile.x1, width + d2q9::ex[i]) : tile.x1;
             if (x0 < x1) {
                 const int dx = d2q9::ex[i];
                 const float* kappa_s = st.kappa.row(sy) - dx;
@@ -53,7 +52,7 @@ void stream(const State& st, const InkParams& p, Scratch& scratch, WaterLedger& 
                     out[x] = pull(kappa[x], kappa_s[x], float(pinned[x] | pinned_s[x]), fk[x], fi_s[x], epsilon_b,
                                   loss[x]);
             }
-            for (int x = 0; x < width; ++x) {
+            for (int x = tile.x0; x < tile.x1; ++x) {
                 if (x >= x0 && x < x1)
                     continue;
                 int sx, sy2;
@@ -66,10 +65,9 @@ void stream(const State& st, const InkParams& p, Scratch& scratch, WaterLedger& 
                     loss[x] = 0.f;
                 }
             }
-            for (int x = 0; x < width; ++x)  // in site order: the ledger is deterministic
-                lost += loss[x];
+            for (int x = tile.x0; x < tile.x1; ++x)  // in site order: the books are deterministic
+                books.boundary += loss[x];
         }
-        ledger.boundary[y] = lost;
     }
 }
 
