@@ -115,7 +115,7 @@ Result lbm_case(int w, int h, int threads, bool quick)
 {
     // Plain LBM: collision, streaming (no blocking) and the macroscopic update alone.
     sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
-    sim::State& st = sim.state();
+    sim::State& st = sim.mutable_state();
     st.kappa.fill(0.f);
     st.pinned.fill(0);
     sim::Scratch scratch;

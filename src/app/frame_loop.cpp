@@ -2,6 +2,7 @@
 
 #include "app/frame_sink.h"
 #include "app/frame_source.h"
+#include "app/frame_writer_thread.h"
 #include "app/ink_params.h"
 #include "app/keyboard.h"
 #include "app/memory_estimate.h"
@@ -120,7 +121,10 @@ void run_job(const Job& job, Reporter& reporter)
     }
     int show_map = -1;  // the map asked for by a number key, for the next step
 
+    // Frames are written on their own thread while the next ones simulate.
     int done = 0;
+    const int total = int(schedule.size());
+    FrameWriterThread writer(sink, [&](const std::string& name) { reporter.progress(++done, total, fs::filename(name)); });
     for (const auto& frame : schedule) {
         if (frame.input) {
             const sim::FramePixels pixels =
@@ -139,11 +143,12 @@ void run_job(const Job& job, Reporter& reporter)
                 show_map = -1;
             }
         }
-        const std::string written = job.write_output
-                                        ? sink.write(simulation.state(), simulation.params(), frame.output_number)
-                                        : "(not written)";
-        reporter.progress(++done, int(schedule.size()), fs::filename(written));
+        if (job.write_output)
+            writer.push(sink.capture(simulation.state(), simulation.params(), frame.output_number));
+        else
+            reporter.progress(++done, total, "(not written)");
     }
+    writer.finish();
 }
 
 }  // namespace inkplay::app

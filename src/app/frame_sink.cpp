@@ -45,26 +45,44 @@ int FrameSink::bytes_per_channel() const
 
 std::string FrameSink::name_for(int output_number) const { return io::format_frame(m_pattern, output_number); }
 
-std::string FrameSink::write(const sim::State& state, const sim::InkParams& params, int output_number) const
+FrameSink::Captured FrameSink::capture(const sim::State& state, const sim::InkParams& params,
+                                       int output_number) const
 {
-    sim::Rendered image = sim::render(state, params);
-    auto& rgba = image.rgba;
+    Captured frame;
+    frame.output_number = output_number;
+    frame.step = state.step;
+    frame.image = sim::render(state, params);
+    size_t planes = 0;
+    for (const auto& name : m_aovs)
+        planes += sim::aov(state, name).planes.size();
+    frame.copies.reserve(planes);  // no reallocation: the layers point into it
+    for (const auto& name : m_aovs) {  // AOVs are data: never colour-converted
+        sim::Aov layer = sim::aov(state, name);
+        for (auto& plane : layer.planes) {
+            frame.copies.push_back(*plane);
+            plane = &frame.copies.back();
+        }
+        frame.layers.push_back(std::move(layer));
+    }
+    return frame;
+}
+
+std::string FrameSink::write(Captured frame) const
+{
+    auto& rgba = frame.image.rgba;
     m_colour.convert({&rgba[0], &rgba[1], &rgba[2]}, m_colour.working_space(), m_output_space);
     if (m_premultiply)
-        for (int y = 0; y < state.height(); ++y)
+        for (int y = 0; y < rgba[3].height(); ++y)
             for (int c = 0; c < 3; ++c)
-                for (int x = 0; x < state.width(); ++x)
+                for (int x = 0; x < rgba[3].width(); ++x)
                     rgba[c].row(y)[x] *= rgba[3].row(y)[x];
     std::vector<io::OutputChannel> channels = {{"R", &rgba[0]}, {"G", &rgba[1]}, {"B", &rgba[2]}, {"A", &rgba[3]}};
-    std::vector<sim::Aov> layers;  // AOVs are data: never colour-converted
-    for (const auto& name : m_aovs)
-        layers.push_back(sim::aov(state, name));
-    for (const auto& layer : layers)
+    for (const auto& layer : frame.layers)
         for (size_t c = 0; c < layer.planes.size(); ++c)
             channels.push_back({layer.name + "." + layer.channels[c], layer.planes[c]});
-    const std::string path = name_for(output_number);
+    const std::string path = name_for(frame.output_number);
     io::WriteOptions options = m_options;
-    options.metadata.push_back({"ImageDescription", "InkPlay step " + std::to_string(state.step)});
+    options.metadata.push_back({"ImageDescription", "InkPlay step " + std::to_string(frame.step)});
     io::write_frame_atomic(path, channels, options);
     return path;
 }

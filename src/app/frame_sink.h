@@ -7,6 +7,7 @@
 #include "config/param_set.h"
 #include "io/frame_writer.h"
 #include "sim/params.h"
+#include "sim/render.h"
 #include "sim/state.h"
 
 #include <string>
@@ -21,8 +22,20 @@ public:
               std::vector<std::string> aovs);
 
     std::string name_for(int output_number) const;
-    /// Writes frame `output_number`; returns the file name.
-    std::string write(const sim::State& state, const sim::InkParams& params, int output_number) const;
+
+    /// What one output frame holds, taken from the state so that the state can move
+    /// on while the frame is written: the rendered RGBA and copies of the AOV planes.
+    struct Captured {
+        int output_number = 0;
+        long long step = 0;
+        sim::Rendered image;
+        std::vector<sim::Aov> layers;      ///< planes point into `copies`
+        std::vector<sim::Plane> copies;
+    };
+    /// Renders and copies (the part that needs the state).
+    Captured capture(const sim::State& state, const sim::InkParams& params, int output_number) const;
+    /// Colour, premultiply, write atomically (needs nothing of the state); returns the name.
+    std::string write(Captured frame) const;
     const std::string& output_space() const { return m_output_space; }
     /// Channels per written pixel (RGBA and the AOV layers).
     int channel_count() const;

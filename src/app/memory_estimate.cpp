@@ -30,7 +30,10 @@ MemoryEstimate estimate_memory(int width, int height, int input_channels, int ou
     const double in = sites * f * (2.0 * input_channels + input_channels + 6 + 1);
     // One frame out: rendered RGBA, the interleaved float buffer, the file's pixel
     // type, and the same again inside the EXR/TIFF writer.
-    const double out = sites * (4 * f + output_channels * (f + 2.0 * output_bytes_per_channel));
+    // Two frames are out at once: one written on the writer thread, one captured
+    // (rendered RGBA and AOV copies) waiting for it.
+    const double out = sites * (4 * f + output_channels * (f + 2.0 * output_bytes_per_channel))
+                       + sites * output_channels * f;
     m.frame = in + out;
     return m;
 }

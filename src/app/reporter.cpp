@@ -10,7 +10,11 @@ Reporter::Reporter(Verbosity verbosity, std::FILE* out, std::FILE* err)
     std::setvbuf(m_out, nullptr, _IOLBF, 0);  // line-buffered even into a log file
 }
 
-Reporter::~Reporter() { end_bar(); }
+Reporter::~Reporter()
+{
+    std::lock_guard lock(m_mutex);
+    end_bar();
+}
 
 void Reporter::end_bar()
 {
@@ -22,6 +26,7 @@ void Reporter::end_bar()
 
 void Reporter::info(const std::string& line)
 {
+    std::lock_guard lock(m_mutex);
     if (m_verbosity == Verbosity::quiet)
         return;
     end_bar();
@@ -30,6 +35,7 @@ void Reporter::info(const std::string& line)
 
 void Reporter::detail(const std::string& line)
 {
+    std::lock_guard lock(m_mutex);
     if (m_verbosity != Verbosity::verbose)
         return;
     end_bar();
@@ -38,6 +44,7 @@ void Reporter::detail(const std::string& line)
 
 void Reporter::warning(const std::string& line)
 {
+    std::lock_guard lock(m_mutex);
     end_bar();
     std::fflush(m_out);
     std::fprintf(m_err, "inkplay: warning: %s\n", line.c_str());
@@ -45,6 +52,7 @@ void Reporter::warning(const std::string& line)
 
 void Reporter::progress(int done, int total, const std::string& what)
 {
+    std::lock_guard lock(m_mutex);
     if (m_verbosity == Verbosity::quiet)
         return;
     const int percent = total > 0 ? int(100.0 * done / total) : 100;

@@ -2,8 +2,10 @@
 /// \file reporter.h
 /// Everything the run tells the user (thesis 4.2.3): facts at start, warnings,
 /// per-step lines with -v, and progress (a bar in a terminal, plain lines in a log).
+/// Safe to call from the writer thread and the main thread at once.
 
 #include <cstdio>
+#include <mutex>
 #include <string>
 
 namespace inkplay::app {
@@ -30,6 +32,7 @@ private:
     std::FILE* m_err;
     bool m_tty;
     bool m_bar_open = false;
+    std::mutex m_mutex;
 };
 
 }  // namespace inkplay::app

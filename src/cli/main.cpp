@@ -13,7 +13,6 @@
 #include <OpenImageIO/sysutil.h>
 
 #include <cstdio>
-#include <malloc.h>
 #include <memory>
 
 #include <tbb/global_control.h>
@@ -129,10 +128,6 @@ int run(int argc, const char** argv)
 
 int main(int argc, const char** argv)
 {
-    // Frame-sized buffers come and go every frame. A fixed mmap threshold hands each
-    // back to the system when freed (glibc's default threshold grows and keeps them
-    // in the heap), so the resident size stays what the memory estimate counts.
-    mallopt(M_MMAP_THRESHOLD, 1 << 20);
     try {
         return run(argc, argv);
     } catch (const Error& e) {

@@ -16,13 +16,17 @@ template <typename T> class PlaneT {
 public:
     static constexpr size_t alignment = 64;
 
+    /// Tag for planes that the caller fills completely: no zeroing pass.
+    struct Uninitialized {};
+
     PlaneT() = default;
     PlaneT(int width, int height) { reset(width, height); }
+    PlaneT(int width, int height, Uninitialized) { allocate(width, height); }
     PlaneT(const PlaneT& other) { *this = other; }
     PlaneT& operator=(const PlaneT& other)
     {
         if (this != &other) {
-            reset(other.m_width, other.m_height);
+            allocate(other.m_width, other.m_height);
             if (other.m_data)
                 std::memcpy(m_data.get(), other.m_data.get(), bytes());
         }
@@ -34,6 +38,13 @@ public:
     /// Reallocates to width x height, every value zero.
     void reset(int width, int height)
     {
+        allocate(width, height);
+        if (m_data)
+            std::memset(m_data.get(), 0, bytes());
+    }
+    /// Reallocates to width x height, values undefined.
+    void allocate(int width, int height)
+    {
         m_width = width;
         m_height = height;
         const size_t per_row = alignment / sizeof(T);
@@ -44,7 +55,6 @@ public:
             if (!p)
                 throw std::bad_alloc();
             m_data.reset(static_cast<T*>(p));
-            std::memset(p, 0, bytes());
         }
     }
     void fill(T value)

@@ -13,7 +13,7 @@ Rendered render(const State& st, const InkParams& params)
     const Channels ch = st.channels;
     Rendered out;
     for (auto& p : out.rgba)
-        p.reset(width, height);
+        p.allocate(width, height);  // every site is written below
     tbb::parallel_for(0, height, [&](int y) {
         for (int x = 0; x < width; ++x) {
             if (params.boundary_trimming

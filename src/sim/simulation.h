@@ -40,8 +40,9 @@ public:
     void step();
 
     const State& state() const { return m_state; }
-    /// Mutable access (tests, resumed runs): the next step rescans every tile for water.
-    State& state()
+    /// Mutable access (tests, resumed runs): the next step rescans every tile for water,
+    /// so it has a name of its own and is never taken by accident.
+    State& mutable_state()
     {
         m_rescan = true;
         return m_state;

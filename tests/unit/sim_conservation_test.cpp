@@ -87,7 +87,7 @@ TEST_CASE("the_numerical_guard_names_the_step_and_the_site")
     sim::Simulation sim(32, 32, default_params());
     sim.deposit(disc_stamp(32, 32, 24, 24, 4, 1.f));
     sim.step();
-    sim.state().f[2].at(3, 2) = std::nanf("");  // on dry paper, far from the ink
+    sim.mutable_state().f[2].at(3, 2) = std::nanf("");  // on dry paper, far from the ink
     try {
         sim.step();
         FAIL("no error for a NaN distribution");

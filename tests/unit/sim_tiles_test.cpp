@@ -89,7 +89,7 @@ TEST_CASE("a_state_changed_by_hand_is_rescanned")
     uniform_paper(sim);
     sim.step();
     CHECK(sim.active_tiles() == 0);  // nothing anywhere: nothing to do
-    sim.state().f[0].at(40, 40) = 0.5f;  // water put in by hand, far from any deposit
+    sim.mutable_state().f[0].at(40, 40) = 0.5f;  // water put in by hand, far from any deposit
     sim.step();
     CHECK(sim.active_tiles() == 9);
     CHECK(sim.state().rho.at(40, 40) > 0.f);

@@ -1,0 +1,46 @@
+#pragma once
+/// \file frame_writer_thread.h
+/// Writes captured frames on a thread of its own, in order, while the simulation
+/// goes on (issue #4: I/O that never stalls the step). At most one frame waits.
+
+#include "app/frame_sink.h"
+
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+namespace inkplay::app {
+
+class FrameWriterThread {
+public:
+    /// `written(name)` is called on the writer thread after each frame is complete.
+    FrameWriterThread(const FrameSink& sink, std::function<void(const std::string&)> written);
+    /// Waits for the frames handed over, then stops; an error is not rethrown here.
+    ~FrameWriterThread();
+    FrameWriterThread(const FrameWriterThread&) = delete;
+    FrameWriterThread& operator=(const FrameWriterThread&) = delete;
+
+    /// Hands a frame over; waits while another is still waiting. Rethrows the
+    /// error of an earlier frame, if one failed.
+    void push(FrameSink::Captured frame);
+    /// Waits until every frame handed over is written; rethrows a failure.
+    void finish();
+
+private:
+    void run();
+    void rethrow_failure();
+
+    const FrameSink& m_sink;
+    std::function<void(const std::string&)> m_written;
+    std::mutex m_mutex;
+    std::condition_variable m_changed;
+    std::optional<FrameSink::Captured> m_waiting;
+    bool m_busy = false, m_stop = false;
+    std::exception_ptr m_failure;
+    std::thread m_thread;
+};
+
+}  // namespace inkplay::app
