@@ -4,10 +4,11 @@
 #include "app/frame_source.h"
 #include "app/frame_writer_thread.h"
 #include "app/ink_params.h"
+#include "app/interrupt.h"
 #include "app/keyboard.h"
 #include "app/memory_estimate.h"
-#include "app/thumbnail.h"
 #include "app/paper_setup.h"
+#include "app/thumbnail.h"
 #include "color/color_pipeline.h"
 #include "common/error.h"
 #include "io/sequence.h"
@@ -51,16 +52,16 @@ void refuse_overwriting_inputs(const io::InputSpec& input, const std::vector<io:
     }
 }
 
-
-}  // namespace
+} // namespace
 
 void run_job(const Job& job, Reporter& reporter)
 {
+    install_interrupt_handlers();
     const config::ParamSet& params = job.params;
     const std::string input_arg = !job.input.empty() ? job.input : params.path("tiff_in");
     if (input_arg.empty())
-        throw Error(ErrorKind::usage, "no input: give an image or pattern, or set tiff_in in the config"
-                                      + (job.config_file.empty() ? std::string() : " (" + job.config_file + ")"));
+        throw Error(ErrorKind::usage, "no input: give an image or pattern, or set tiff_in in the config" +
+                                          (job.config_file.empty() ? std::string() : " (" + job.config_file + ")"));
     const bool pipeline = !job.output.empty();
     const std::string out_pattern = io::normalize_output_pattern(pipeline ? job.output : params.path("tiff_out"));
 
@@ -73,7 +74,8 @@ void run_job(const Job& job, Reporter& reporter)
     const auto schedule = io::make_schedule(request);
     if (schedule.size() > 1 && !io::pattern_is_numbered(out_pattern))
         throw Error(ErrorKind::usage, format("output '{}' has no frame number, but the run writes {} frames "
-                                             "(use e.g. out.#.exr)", out_pattern, schedule.size()));
+                                             "(use e.g. out.#.exr)",
+                                             out_pattern, schedule.size()));
 
     const color::ColorPipeline colour(color::resolve_config_path(job.colorconfig, job.shipped_colorconfig));
     const FrameSource source(params, colour);
@@ -90,8 +92,8 @@ void run_job(const Job& job, Reporter& reporter)
     sim::FramePixels first_pixels = source.read(*first->input);
     const int width = first_pixels.rgb[0].width(), height = first_pixels.rgb[0].height();
 
-    const int input_channels = 3 + (first_pixels.alpha ? 1 : 0) + (first_pixels.water ? 1 : 0)
-                               + (first_pixels.glue ? 1 : 0);
+    const int input_channels =
+        3 + (first_pixels.alpha ? 1 : 0) + (first_pixels.water ? 1 : 0) + (first_pixels.glue ? 1 : 0);
     const MemoryEstimate memory =
         estimate_memory(width, height, input_channels, sink.channel_count(), sink.bytes_per_channel());
     reporter.info(format("inkplay: {}x{} sites, {} frames, {}; {} B/site for the simulation", width, height,
@@ -103,6 +105,8 @@ void run_job(const Job& job, Reporter& reporter)
     const std::string out_dir = fs::parent_path(sink.name_for(schedule.front().output_number));
     if (!out_dir.empty() && !fs::is_directory(out_dir))
         throw Error(ErrorKind::output, out_dir + ": output folder does not exist");
+    for (const auto& stale : io::remove_stale_temp_files(out_dir))
+        reporter.info("removed " + stale + " (left by a run that was killed while writing)");
     Paper paper = setup_paper(params, width, height, out_dir);
     for (const auto& w : paper.warnings)
         reporter.warning(w);
@@ -119,36 +123,50 @@ void run_job(const Job& job, Reporter& reporter)
             keys += format("{}{} {}", i ? ", " : "", i, sim::aov_names()[i]);
         reporter.info("keys: " + keys + " (shown for the next step)");
     }
-    int show_map = -1;  // the map asked for by a number key, for the next step
+    int show_map = -1; // the map asked for by a number key, for the next step
 
     // Frames are written on their own thread while the next ones simulate.
     int done = 0;
     const int total = int(schedule.size());
-    FrameWriterThread writer(sink, [&](const std::string& name) { reporter.progress(++done, total, fs::filename(name)); });
+    FrameWriterThread writer(
+        sink,
+        [&](const std::string& name, int number) { reporter.progress(++done, total, fs::filename(name), number); },
+        [&](int number, const std::string& why) { reporter.frame_failed(number, why); });
     for (const auto& frame : schedule) {
-        if (frame.input) {
-            const sim::FramePixels pixels =
-                &frame == first ? std::move(first_pixels) : source.read(*frame.input, width, height);
-            simulation.deposit(source.stamp(pixels));
-            reporter.detail(format("step {}: deposit {}", frame.number, fs::filename(*frame.input)));
-        } else {
-            reporter.detail(format("step {}: no input", frame.number));
-        }
-        for (int s = 0; s < frame.steps; ++s) {
-            if (auto key = keyboard.poll_digit())
-                show_map = *key;
-            simulation.step();
-            if (show_map >= 0) {  // thesis 4.2.3: the map for this step, then back to normal
-                reporter.info(terminal_thumbnail(sim::aov(simulation.state(), sim::aov_names()[show_map]), 64));
-                show_map = -1;
+        try {
+            throw_if_interrupted();
+            if (frame.input) {
+                const sim::FramePixels pixels =
+                    &frame == first ? std::move(first_pixels) : source.read(*frame.input, width, height);
+                simulation.deposit(source.stamp(pixels));
+                reporter.detail(format("step {}: deposit {}", frame.number, fs::filename(*frame.input)));
+            } else {
+                reporter.detail(format("step {}: no input", frame.number));
             }
+            for (int s = 0; s < frame.steps; ++s) {
+                throw_if_interrupted(); // SIGTERM / SIGINT: stop at a step boundary
+                if (auto key = keyboard.poll_digit())
+                    show_map = *key;
+                simulation.step();
+                if (show_map >= 0) { // thesis 4.2.3: the map for this step, then back to normal
+                    reporter.info(terminal_thumbnail(sim::aov(simulation.state(), sim::aov_names()[show_map]), 64));
+                    show_map = -1;
+                }
+            }
+            const std::string name = sink.name_for(frame.output_number);
+            if (!job.write_output)
+                reporter.progress(++done, total, "(not written)", frame.output_number);
+            else if (job.skip_existing && io::is_complete_image(name))
+                reporter.progress(++done, total, fs::filename(name) + " (exists, kept)", frame.output_number);
+            else
+                writer.push(sink.capture(simulation.state(), simulation.params(), frame.output_number));
+        } catch (const Error& e) {
+            if (e.kind() != ErrorKind::output) // the writer reported its own frame
+                reporter.frame_failed(frame.output_number, e.what());
+            throw;
         }
-        if (job.write_output)
-            writer.push(sink.capture(simulation.state(), simulation.params(), frame.output_number));
-        else
-            reporter.progress(++done, total, "(not written)");
     }
     writer.finish();
 }
 
-}  // namespace inkplay::app
+} // namespace inkplay::app

@@ -2,8 +2,9 @@
 
 namespace inkplay::app {
 
-FrameWriterThread::FrameWriterThread(const FrameSink& sink, std::function<void(const std::string&)> written)
-    : m_sink(sink), m_written(std::move(written)), m_thread([this] { run(); })
+FrameWriterThread::FrameWriterThread(const FrameSink& sink, std::function<void(const std::string&, int)> written,
+                                     std::function<void(int, const std::string&)> failed)
+    : m_sink(sink), m_written(std::move(written)), m_failed(std::move(failed)), m_thread([this] { run(); })
 {
 }
 
@@ -55,9 +56,13 @@ void FrameWriterThread::run()
             m_changed.notify_all();
         }
         std::exception_ptr failure;
+        const int number = frame.output_number;
         try {
             const std::string name = m_sink.write(std::move(frame));
-            m_written(name);
+            m_written(name, number);
+        } catch (const std::exception& e) {
+            failure = std::current_exception();
+            m_failed(number, e.what());
         } catch (...) {
             failure = std::current_exception();
         }

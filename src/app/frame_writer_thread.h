@@ -16,8 +16,10 @@ namespace inkplay::app {
 
 class FrameWriterThread {
 public:
-    /// `written(name)` is called on the writer thread after each frame is complete.
-    FrameWriterThread(const FrameSink& sink, std::function<void(const std::string&)> written);
+    /// `written(name, number)` is called on the writer thread after each frame is
+    /// complete, `failed(number, reason)` when one could not be written.
+    FrameWriterThread(const FrameSink& sink, std::function<void(const std::string&, int)> written,
+                      std::function<void(int, const std::string&)> failed);
     /// Waits for the frames handed over, then stops; an error is not rethrown here.
     ~FrameWriterThread();
     FrameWriterThread(const FrameWriterThread&) = delete;
@@ -34,7 +36,8 @@ private:
     void rethrow_failure();
 
     const FrameSink& m_sink;
-    std::function<void(const std::string&)> m_written;
+    std::function<void(const std::string&, int)> m_written;
+    std::function<void(int, const std::string&)> m_failed;
     std::mutex m_mutex;
     std::condition_variable m_changed;
     std::optional<FrameSink::Captured> m_waiting;

@@ -19,6 +19,7 @@ struct Job {
     std::string colorconfig;            ///< --colorconfig
     std::string shipped_colorconfig;    ///< ocio/config.ocio found beside the binary
     bool write_output = true;           ///< false: --no-output
+    bool skip_existing = false;         ///< --skip-existing
 };
 
 }  // namespace inkplay::app

@@ -1,5 +1,7 @@
 #include "app/keyboard.h"
 
+#include "app/interrupt.h"
+
 #include <csignal>
 #include <termios.h>
 #include <unistd.h>
@@ -16,13 +18,6 @@ void restore_terminal()
         ::tcsetattr(STDIN_FILENO, TCSANOW, &g_saved);
 }
 
-/// A signal must not leave the user's shell without echo.
-extern "C" void restore_and_reraise(int sig)
-{
-    restore_terminal();
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
-}
 }  // namespace
 
 Keyboard::Keyboard()
@@ -36,8 +31,10 @@ Keyboard::Keyboard()
     raw.c_cc[VTIME] = 0;
     if (::tcsetattr(STDIN_FILENO, TCSANOW, &raw) != 0)
         return;
-    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT})
-        std::signal(sig, restore_and_reraise);
+    // A signal must not leave the user's shell without echo: an immediate exit (a
+    // second Ctrl-C) restores the terminal first; the first one ends the run normally,
+    // and the destructor restores it.
+    install_interrupt_handlers(restore_terminal);
     m_active = true;
 }
 
@@ -46,8 +43,6 @@ Keyboard::~Keyboard()
     if (!m_active)
         return;
     restore_terminal();
-    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT})
-        std::signal(sig, SIG_DFL);
 }
 
 std::optional<int> Keyboard::poll_digit()

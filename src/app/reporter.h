@@ -11,23 +11,31 @@
 namespace inkplay::app {
 
 enum class Verbosity { quiet, normal, verbose };
+/// automatic: a bar in a terminal, `progress:` lines in a log; farm: the lines farm
+/// managers parse (`ALF_PROGRESS n%` for Tractor, `Progress: n%` for Deadline) and
+/// `inkplay: frame N ok` / `inkplay: frame N FAILED: reason`.
+enum class ProgressStyle { automatic, farm };
 
 class Reporter {
 public:
-    explicit Reporter(Verbosity verbosity, std::FILE* out = stdout, std::FILE* err = stderr);
+    explicit Reporter(Verbosity verbosity, ProgressStyle style = ProgressStyle::automatic, std::FILE* out = stdout,
+                      std::FILE* err = stderr);
     ~Reporter();
 
     void info(const std::string& line);     ///< normal and verbose
     void detail(const std::string& line);   ///< verbose only (`step 9: deposit ...`)
     void warning(const std::string& line);  ///< always, on stderr
-    /// Frame `done` of `total` finished; `what` names the file written.
-    void progress(int done, int total, const std::string& what);
+    /// Frame `done` of `total` (output number `frame`) finished; `what` names the file.
+    void progress(int done, int total, const std::string& what, int frame = 0);
+    /// Frame `frame` failed (farm style only; the error itself is printed by main).
+    void frame_failed(int frame, const std::string& reason);
 
     Verbosity verbosity() const { return m_verbosity; }
 
 private:
     void end_bar();
     Verbosity m_verbosity;
+    ProgressStyle m_style;
     std::FILE* m_out;
     std::FILE* m_err;
     bool m_tty;

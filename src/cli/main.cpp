@@ -2,6 +2,7 @@
 /// the one place where an Error becomes a message and an exit code.
 
 #include "app/frame_loop.h"
+#include "app/interrupt.h"
 #include "cli/options.h"
 #include "cli/param_listing.h"
 #include "common/error.h"
@@ -75,6 +76,7 @@ app::Job make_job(const cli::Options& o)
             job.aovs.emplace_back(OIIO::Strutil::strip(name));
     job.colorconfig = o.colorconfig;
     job.write_output = !o.no_output;
+    job.skip_existing = o.skip_existing;
     job.shipped_colorconfig = find_shipped_colorconfig();
     return job;
 }
@@ -119,7 +121,8 @@ int run(int argc, const char** argv)
         OIIO::attribute("threads", o.threads);
     }
     app::Reporter reporter(o.quiet ? app::Verbosity::quiet
-                                   : o.verbose ? app::Verbosity::verbose : app::Verbosity::normal);
+                                   : o.verbose ? app::Verbosity::verbose : app::Verbosity::normal,
+                           o.progress == "farm" ? app::ProgressStyle::farm : app::ProgressStyle::automatic);
     app::run_job(job, reporter);
     return 0;
 }
@@ -132,6 +135,8 @@ int main(int argc, const char** argv)
         return run(argc, argv);
     } catch (const Error& e) {
         print_error(e);
+        if (e.kind() == ErrorKind::interrupted && app::interrupt_signal() != 0)
+            return 128 + app::interrupt_signal();  // 143 for SIGTERM, 130 for SIGINT
         return exit_code(e.kind());
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "inkplay: error: out of memory\n");

@@ -49,6 +49,15 @@ void build(OIIO::ArgParse& ap, Options& o)
                 throw Error(ErrorKind::usage, "--threads: '" + v + "' is not a thread count");
             o.threads = int(n);
         });
+    ap.arg("--skip-existing").help("do not rewrite frames whose output already exists (the run still simulates them)")
+        .action([&](Args) { o.skip_existing = true; });
+    ap.arg("--progress").nargs(1).metavar("MODE")
+        .help("auto: a bar in a terminal, lines in a log; farm: ALF_PROGRESS / Progress: / per-frame lines")
+        .action([&](Args a) {
+            o.progress = last(a);
+            if (o.progress != "auto" && o.progress != "farm")
+                throw Error(ErrorKind::usage, "--progress: '" + o.progress + "' is not auto or farm");
+        });
     ap.arg("--no-output").help("simulate without rendering or writing frames (for timing)")
         .action([&](Args) { o.no_output = true; });
     ap.arg("-v").help("one line per step: `step 9: deposit image_09.tif`").action([&](Args) { o.verbose = true; });
@@ -79,7 +88,7 @@ void print_help()
     ap.print_help();
     std::printf("\nWith no argument, inkplay reads config.txt beside the binary (thesis 4.2.2).\n"
                 "Exit codes: 0 ok, 64 usage, 65 corrupt input, 66 missing input, 70 diverged/internal,\n"
-                "73 cannot write output, 78 bad config.\n");
+                "73 cannot write output, 78 bad config, 130/143 interrupted (SIGINT/SIGTERM).\n");
 }
 
 bool looks_like_image(const std::string& arg)

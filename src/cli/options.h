@@ -19,6 +19,8 @@ struct Options {
     bool verbose = false, quiet = false;
     bool list_params = false;             ///< -c / --config
     bool no_output = false;               ///< --no-output: simulate only (benchmarks)
+    bool skip_existing = false;           ///< --skip-existing
+    std::string progress = "auto";        ///< --progress auto|farm
     bool help = false, version = false;
 };
 

@@ -11,6 +11,7 @@ int exit_code(ErrorKind kind)
     case ErrorKind::input_corrupt: return 65;
     case ErrorKind::output: return 73;
     case ErrorKind::numerical: return 70;
+    case ErrorKind::interrupted: return 143;  // main() uses 128 + the signal received
     case ErrorKind::internal: return 70;
     }
     return 70;

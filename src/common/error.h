@@ -16,6 +16,7 @@ enum class ErrorKind {
     input_corrupt,  ///< an input file cannot be decoded          -> 65 (EX_DATAERR)
     output,         ///< cannot write output (permissions, disk)  -> 73 (EX_CANTCREAT)
     numerical,      ///< the simulation diverged                  -> 70 (EX_SOFTWARE)
+    interrupted,    ///< SIGTERM / SIGINT                         -> 128 + signal (143 / 130)
     internal,       ///< a bug                                    -> 70
 };
 

@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <regex>
+#include <signal.h>
 #include <unistd.h>
 
 namespace inkplay::io {
@@ -60,6 +62,34 @@ std::string temp_name_for(const std::string& path)
     const std::string dir = fs::parent_path(path);
     return (dir.empty() ? std::string() : dir + "/") + "." + fs::filename(path) + ".inkplay-"
            + std::to_string(::getpid()) + ".tmp";
+}
+
+std::vector<std::string> remove_stale_temp_files(const std::string& folder)
+{
+    static const std::regex ours(R"(^\..+\.inkplay-([0-9]+)\.tmp$)");
+    std::vector<std::string> removed;
+    std::vector<std::string> names;
+    OIIO::Filesystem::get_directory_entries(folder.empty() ? "." : folder, names);
+    for (const auto& path : names) {
+        std::smatch m;
+        const std::string name = fs::filename(path);
+        if (!std::regex_match(name, m, ours))
+            continue;
+        const pid_t pid = pid_t(std::stol(m[1].str()));
+        if (pid == ::getpid() || (::kill(pid, 0) == 0 || errno == EPERM))
+            continue;  // a live run's file (maybe another farm task in this folder)
+        if (std::remove(path.c_str()) == 0)
+            removed.push_back(path);
+    }
+    return removed;
+}
+
+bool is_complete_image(const std::string& path)
+{
+    if (!fs::exists(path))
+        return false;
+    auto in = OIIO::ImageInput::open(path);
+    return in && in->spec().width > 0;
 }
 
 namespace {

@@ -39,4 +39,12 @@ void write_frame_atomic(const std::string& path, const std::vector<OutputChannel
 /// The temp name write_frame_atomic uses for `path` (a dot file in the same folder).
 std::string temp_name_for(const std::string& path);
 
+/// Removes temp files of write_frame_atomic in `folder` left by runs that are no
+/// longer alive (killed mid-write); returns their names.
+std::vector<std::string> remove_stale_temp_files(const std::string& folder);
+
+/// True when `path` exists and reads as a complete image header (for --skip-existing:
+/// our writes are atomic, so a file under a final name is whole).
+bool is_complete_image(const std::string& path);
+
 }  // namespace inkplay::io

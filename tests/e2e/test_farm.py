@@ -1,0 +1,98 @@
+"""Farm behaviour: progress lines farm managers parse, --skip-existing, stale temp
+files, and SIGTERM / SIGINT stopping at a step boundary with 143 / 130."""
+import os
+import signal
+import subprocess
+import time
+
+import numpy as np
+
+from conftest import INKPLAY, read_image, run, stroke_rgba, temp_files, write_image
+
+
+def sequence(folder, n=4):
+    for i in range(1, n + 1):
+        write_image(str(folder / ("s.%04d.tif" % i)), stroke_rgba(cx=14 + 4 * i))
+
+
+def test_farm_progress_lines(tmp):
+    sequence(tmp, 4)
+    rc, out, err = run(tmp / "s.#.tif", "-o", tmp / "o.#.exr", "--progress", "farm", "-q")
+    assert rc == 0, err
+    lines = out.splitlines()
+    assert [l for l in lines if l.startswith("inkplay: frame")] == ["inkplay: frame %d ok" % n for n in range(1, 5)]
+    assert "ALF_PROGRESS 25%" in lines and "ALF_PROGRESS 100%" in lines
+    assert "Progress: 50%" in lines and "Progress: 100%" in lines
+
+
+def test_farm_progress_names_the_failed_frame(tmp):
+    sequence(tmp, 3)
+    open(tmp / "s.0003.tif", "wb").write(b"II*\x00garbage")
+    rc, out, err = run(tmp / "s.#.tif", "-o", tmp / "o.#.exr", "--progress", "farm")
+    assert rc == 65
+    assert "inkplay: frame 2 ok" in out
+    assert [l for l in out.splitlines() if "FAILED" in l][0].startswith("inkplay: frame 3 FAILED: ")
+
+
+def test_skip_existing_keeps_frames_and_gives_the_same_later_frames(tmp):
+    sequence(tmp, 4)
+    rc, _, err = run(tmp / "s.#.tif", "-o", tmp / "full.#.exr")
+    assert rc == 0, err
+    for n in (1, 2):
+        os.link(tmp / ("full.%04d.exr" % n), tmp / ("part.%04d.exr" % n))
+    before = {n: os.stat(tmp / ("part.%04d.exr" % n)).st_mtime_ns for n in (1, 2)}
+    rc, out, err = run(tmp / "s.#.tif", "-o", tmp / "part.#.exr", "--skip-existing")
+    assert rc == 0, err
+    assert "part.0001.exr (exists, kept)" in out
+    for n in (1, 2):
+        assert os.stat(tmp / ("part.%04d.exr" % n)).st_mtime_ns == before[n]
+    for n in (3, 4):  # the simulation ran through the kept frames: the rest is identical
+        assert np.array_equal(read_image(str(tmp / ("part.%04d.exr" % n)))[0],
+                              read_image(str(tmp / ("full.%04d.exr" % n)))[0])
+
+
+def test_stale_temp_files_of_dead_runs_are_removed_at_start(tmp):
+    sequence(tmp, 1)
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    stale = tmp / (".o.0001.exr.inkplay-%d.tmp" % dead.pid)
+    live = tmp / (".o.0001.exr.inkplay-%d.tmp" % os.getpid())  # a running process: not ours to touch
+    stale.write_bytes(b"partial")
+    live.write_bytes(b"partial")
+    rc, out, err = run(tmp / "s.#.tif", "-o", tmp / "o.#.exr")
+    assert rc == 0, err
+    assert "removed %s" % stale in out
+    assert not stale.exists() and live.exists()
+
+
+def run_until_signalled(tmp, sig):
+    write_image(str(tmp / "s.tif"), stroke_rgba(w=400, h=300, cx=200, cy=150, r=60))
+    out = tmp / ("out_%d" % sig)
+    out.mkdir()
+    p = subprocess.Popen([INKPLAY, str(tmp / "s.tif"), "-o", str(out / "o.#.exr"), "--set", "simStepExit=100000",
+                          "--progress", "farm"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # wait until a few frames are written, then signal
+    deadline = time.time() + 60
+    while time.time() < deadline and len([f for f in os.listdir(out) if f.endswith(".exr")]) < 3:
+        time.sleep(0.05)
+    p.send_signal(sig)
+    stdout, stderr = p.communicate(timeout=60)
+    return p.returncode, stdout, stderr, out
+
+
+def test_sigterm_stops_at_a_step_boundary_with_143_and_every_frame_whole(tmp):
+    rc, out, err, folder = run_until_signalled(tmp, signal.SIGTERM)
+    assert rc == 143, err
+    assert "interrupted by SIGTERM" in err
+    assert temp_files(folder) == []
+    frames = sorted(f for f in os.listdir(folder) if f.endswith(".exr"))
+    assert len(frames) >= 3
+    for f in frames:  # every frame under a final name reads whole
+        assert read_image(str(folder / f))[0].shape == (300, 400, 4)
+    assert out.count(" ok\n") == len(frames)  # each written frame was reported
+
+
+def test_sigint_exits_130(tmp):
+    rc, _, err, folder = run_until_signalled(tmp, signal.SIGINT)
+    assert rc == 130, err
+    assert temp_files(folder) == []
