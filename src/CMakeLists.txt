@@ -19,13 +19,14 @@ add_library(inkplay_color STATIC color/color_pipeline.cpp)
 target_link_libraries(inkplay_color PUBLIC inkplay_sim PkgConfig::OCIO)
 
 # io/: OpenImageIO: sequences, frames in and out, textures.
-add_library(inkplay_io STATIC io/sequence.cpp io/frame_reader.cpp io/frame_writer.cpp io/textures.cpp)
+add_library(inkplay_io STATIC io/sequence.cpp io/frame_reader.cpp io/frame_writer.cpp io/textures.cpp
+  io/checkpoint.cpp)
 target_link_libraries(inkplay_io PUBLIC inkplay_sim OpenImageIO::OpenImageIO)
 
 # app/: the frame loop.
 add_library(inkplay_app STATIC
   app/ink_params.cpp app/reporter.cpp app/frame_source.cpp app/frame_sink.cpp
-  app/paper_setup.cpp app/frame_writer_thread.cpp app/interrupt.cpp app/keyboard.cpp app/thumbnail.cpp app/memory_estimate.cpp app/frame_loop.cpp)
+  app/paper_setup.cpp app/shot_checkpoint.cpp app/frame_writer_thread.cpp app/interrupt.cpp app/keyboard.cpp app/thumbnail.cpp app/memory_estimate.cpp app/frame_loop.cpp)
 target_link_libraries(inkplay_app PUBLIC inkplay_config inkplay_color inkplay_io)
 target_compile_definitions(inkplay_app PUBLIC INKPLAY_VERSION="${PROJECT_VERSION}")
 

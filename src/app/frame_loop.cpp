@@ -8,6 +8,7 @@
 #include "app/keyboard.h"
 #include "app/memory_estimate.h"
 #include "app/paper_setup.h"
+#include "app/shot_checkpoint.h"
 #include "app/thumbnail.h"
 #include "color/color_pipeline.h"
 #include "common/error.h"
@@ -113,8 +114,43 @@ void run_job(const Job& job, Reporter& reporter)
     for (const auto& n : paper.notes)
         reporter.info(n);
 
-    sim::Simulation simulation(width, height, ink_params(params));
-    simulation.set_paper(std::move(paper.grain), std::move(paper.alum), std::move(paper.pinning));
+    // Checkpoints (issue #5): where the run starts, and how it saves itself.
+    const std::string checkpoint = checkpoint_path_for(out_pattern);
+    const std::string state_params = state_parameters(params);
+    const std::string input_id = request.input.pattern + " from " + std::to_string(request.input.first);
+    size_t start = 0;   // the schedule index the run starts at
+    int start_steps = 0;  // steps of that frame already run
+    std::optional<sim::Simulation> resumed;
+    if (job.resume || !job.resume_from.empty()) {
+        std::string rejected, from = job.resume_from;
+        if (from.empty()) {
+            auto newest = io::newest_valid_checkpoint(checkpoint, rejected);
+            if (!newest)
+                throw Error(ErrorKind::input_missing, "--resume: no valid checkpoint " + checkpoint
+                                                          + (rejected.empty() ? "" : " (" + rejected + ")"));
+            from = *newest;
+        }
+        auto [state, saved] = io::read_checkpoint(from);
+        check_resumable(saved, from, state_params, input_id);
+        if (state.width() != width || state.height() != height)
+            throw Error(ErrorKind::config, format("{} is {}x{}, the input {}x{}", from, state.width(), state.height(),
+                                                  width, height));
+        while (start < schedule.size() && schedule[start].number != saved.next_frame)
+            ++start;
+        if (start == schedule.size())
+            throw Error(ErrorKind::usage, format("{} continues at frame {}, which this run does not include (use "
+                                                 "--frames from {})", from, saved.next_frame, saved.next_frame));
+        start_steps = saved.steps_done;
+        resumed.emplace(std::move(state), ink_params(params));
+        reporter.info(format("resuming from {}: step {}, frame {}", from, saved.step, saved.next_frame));
+    }
+    sim::Simulation simulation = resumed ? std::move(*resumed) : sim::Simulation(width, height, ink_params(params));
+    if (!resumed)
+        simulation.set_paper(std::move(paper.grain), std::move(paper.alum), std::move(paper.pinning));
+    auto save_checkpoint = [&](int next_frame, int steps_done) {
+        io::write_checkpoint(checkpoint, simulation.state(),
+                             {simulation.state().step, next_frame, steps_done, state_params, input_id});
+    };
 
     Keyboard keyboard;
     if (keyboard.interactive()) {
@@ -132,22 +168,29 @@ void run_job(const Job& job, Reporter& reporter)
         sink,
         [&](const std::string& name, int number) { reporter.progress(++done, total, fs::filename(name), number); },
         [&](int number, const std::string& why) { reporter.frame_failed(number, why); });
-    for (const auto& frame : schedule) {
+    for (size_t index = start; index < schedule.size(); ++index) {
+        const io::ScheduledFrame& frame = schedule[index];
+        const int first_step = index == start ? start_steps : 0;  // resumed inside this frame
         try {
+            if (interrupt_signal() && job.checkpoint_every > 0)
+                save_checkpoint(frame.number, first_step);
             throw_if_interrupted();
-            if (frame.input) {
+            if (first_step == 0 && frame.input) {  // (a resumed frame was deposited before)
                 const sim::FramePixels pixels =
                     &frame == first ? std::move(first_pixels) : source.read(*frame.input, width, height);
                 simulation.deposit(source.stamp(pixels));
                 reporter.detail(format("step {}: deposit {}", frame.number, fs::filename(*frame.input)));
-            } else {
+            } else if (first_step == 0) {
                 reporter.detail(format("step {}: no input", frame.number));
             }
-            for (int s = 0; s < frame.steps; ++s) {
-                throw_if_interrupted(); // SIGTERM / SIGINT: stop at a step boundary
+            for (int s = first_step; s < frame.steps; ++s) {
                 if (auto key = keyboard.poll_digit())
                     show_map = *key;
                 simulation.step();
+                const bool periodic = job.checkpoint_every > 0 && simulation.state().step % job.checkpoint_every == 0;
+                if (periodic || (interrupt_signal() && job.checkpoint_every > 0))
+                    save_checkpoint(frame.number, s + 1);
+                throw_if_interrupted(); // SIGTERM / SIGINT: stop at a step boundary
                 if (show_map >= 0) { // thesis 4.2.3: the map for this step, then back to normal
                     reporter.info(terminal_thumbnail(sim::aov(simulation.state(), sim::aov_names()[show_map]), 64));
                     show_map = -1;
@@ -167,6 +210,8 @@ void run_job(const Job& job, Reporter& reporter)
         }
     }
     writer.finish();
+    if (job.checkpoint_every > 0)  // where the next chunk of the shot continues
+        save_checkpoint(schedule.back().number + 1, 0);
 }
 
 } // namespace inkplay::app

@@ -49,6 +49,20 @@ void build(OIIO::ArgParse& ap, Options& o)
                 throw Error(ErrorKind::usage, "--threads: '" + v + "' is not a thread count");
             o.threads = int(n);
         });
+    ap.arg("--checkpoint-every").nargs(1).metavar("N")
+        .help("every N steps (and at the end, and when stopped by a signal) save the whole state beside the output")
+        .action([&](Args a) {
+            const std::string v = last(a);
+            char* end = nullptr;
+            const long n = std::strtol(v.c_str(), &end, 10);
+            if (!end || *end || n <= 0)
+                throw Error(ErrorKind::usage, "--checkpoint-every: '" + v + "' is not a number of steps");
+            o.checkpoint_every = int(n);
+        });
+    ap.arg("--resume").help("continue from the newest valid checkpoint beside the output")
+        .action([&](Args) { o.resume = true; });
+    ap.arg("--resume-from").nargs(1).metavar("FILE").help("continue from this checkpoint")
+        .action([&](Args a) { o.resume_from = last(a); });
     ap.arg("--skip-existing").help("do not rewrite frames whose output already exists (the run still simulates them)")
         .action([&](Args) { o.skip_existing = true; });
     ap.arg("--progress").nargs(1).metavar("MODE")

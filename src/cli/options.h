@@ -20,6 +20,9 @@ struct Options {
     bool list_params = false;             ///< -c / --config
     bool no_output = false;               ///< --no-output: simulate only (benchmarks)
     bool skip_existing = false;           ///< --skip-existing
+    int checkpoint_every = 0;             ///< --checkpoint-every N (steps)
+    bool resume = false;                  ///< --resume
+    std::string resume_from;              ///< --resume-from FILE
     std::string progress = "auto";        ///< --progress auto|farm
     bool help = false, version = false;
 };

@@ -1,0 +1,38 @@
+#pragma once
+/// \file checkpoint.h
+/// The complete simulation state in one file (issue #5): every plane of every layer
+/// as a float channel of a zip-compressed (lossless) EXR, with the position in the
+/// shot, the parameters and a hash of the state, checked on load.
+
+#include "sim/state.h"
+
+#include <optional>
+#include <string>
+
+namespace inkplay::io {
+
+struct CheckpointInfo {
+    long long step = 0;          ///< steps completed
+    int next_frame = 0;          ///< number of the frame the run continues with
+    int steps_done = 0;          ///< steps of that frame already run (0: not deposited yet)
+    std::string params;          ///< the parameters that shape the state, "key=value;..."
+    std::string input;           ///< which input: the pattern and its first frame
+};
+
+/// Writes atomically; the file it replaces is kept as previous_checkpoint_name(path).
+void write_checkpoint(const std::string& path, const sim::State& state, const CheckpointInfo& info);
+
+/// Reads and verifies (the stored hash against the planes read). Throws
+/// Error(input_corrupt) naming the file when it is not a valid checkpoint.
+std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path);
+
+/// The newest valid checkpoint of `path`: itself, else the previous one kept beside
+/// it; nullopt when there is neither. `rejected` collects why a file was passed over.
+std::optional<std::string> newest_valid_checkpoint(const std::string& path, std::string& rejected);
+
+std::string previous_checkpoint_name(const std::string& path);
+
+/// A 64-bit FNV-1a hash of every plane's bytes, in a fixed order, as hex.
+std::string state_hash(const sim::State& state);
+
+}  // namespace inkplay::io
