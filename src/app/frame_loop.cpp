@@ -175,10 +175,19 @@ void run_job(const Job& job, Reporter& reporter)
             if (interrupt_signal() && job.checkpoint_every > 0)
                 save_checkpoint(frame.number, first_step);
             throw_if_interrupted();
+            std::optional<sim::FramePixels> pixels;
             if (first_step == 0 && frame.input) {  // (a resumed frame was deposited before)
-                const sim::FramePixels pixels =
-                    &frame == first ? std::move(first_pixels) : source.read(*frame.input, width, height);
-                simulation.deposit(source.stamp(pixels));
+                try {
+                    pixels = &frame == first ? std::move(first_pixels) : source.read(*frame.input, width, height);
+                } catch (const Error& e) {
+                    const bool bad_file = e.kind() == ErrorKind::input_corrupt || e.kind() == ErrorKind::input_missing;
+                    if (!job.skip_bad_frames || !bad_file)
+                        throw;
+                    reporter.warning(std::string(e.what()) + "; skipped: no input this step (--skip-bad-frames)");
+                }
+            }
+            if (pixels) {
+                simulation.deposit(source.stamp(*pixels));
                 reporter.detail(format("step {}: deposit {}", frame.number, fs::filename(*frame.input)));
             } else if (first_step == 0) {
                 reporter.detail(format("step {}: no input", frame.number));

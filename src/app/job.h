@@ -20,6 +20,7 @@ struct Job {
     std::string shipped_colorconfig;    ///< ocio/config.ocio found beside the binary
     bool write_output = true;           ///< false: --no-output
     bool skip_existing = false;         ///< --skip-existing
+    bool skip_bad_frames = false;       ///< --skip-bad-frames
     int checkpoint_every = 0;           ///< --checkpoint-every N; 0 = no checkpoints
     bool resume = false;                ///< --resume
     std::string resume_from;            ///< --resume-from FILE

@@ -63,6 +63,8 @@ void build(OIIO::ArgParse& ap, Options& o)
         .action([&](Args) { o.resume = true; });
     ap.arg("--resume-from").nargs(1).metavar("FILE").help("continue from this checkpoint")
         .action([&](Args a) { o.resume_from = last(a); });
+    ap.arg("--skip-bad-frames").help("a corrupt, missing or wrong-size input frame is a warning and no input that step")
+        .action([&](Args) { o.skip_bad_frames = true; });
     ap.arg("--skip-existing").help("do not rewrite frames whose output already exists (the run still simulates them)")
         .action([&](Args) { o.skip_existing = true; });
     ap.arg("--progress").nargs(1).metavar("MODE")

@@ -20,6 +20,7 @@ struct Options {
     bool list_params = false;             ///< -c / --config
     bool no_output = false;               ///< --no-output: simulate only (benchmarks)
     bool skip_existing = false;           ///< --skip-existing
+    bool skip_bad_frames = false;         ///< --skip-bad-frames
     int checkpoint_every = 0;             ///< --checkpoint-every N (steps)
     bool resume = false;                  ///< --resume
     std::string resume_from;              ///< --resume-from FILE
