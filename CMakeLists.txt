@@ -19,6 +19,13 @@ endif()
 # compiler turn float selects into blends, so branch-free kernels vectorise.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-fast-math)
 
+# A CI stage builds everything again with sanitizers (scripts/test-sanitizers.sh).
+set(INKPLAY_SANITIZE "" CACHE STRING "sanitizers to build with, e.g. address,undefined")
+if(INKPLAY_SANITIZE)
+  add_compile_options(-fsanitize=${INKPLAY_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${INKPLAY_SANITIZE})
+endif()
+
 include(cmake/Dependencies.cmake)
 
 add_subdirectory(src)

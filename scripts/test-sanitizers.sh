@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# CI stage: the whole test suite again, built with AddressSanitizer and
+# UndefinedBehaviorSanitizer (any report fails the run). Needs install-deps.sh first.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+generator=()
+command -v ninja >/dev/null && generator=(-G Ninja)
+[ -f build-asan/CMakeCache.txt ] || cmake -S . -B build-asan "${generator[@]}" \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINKPLAY_SANITIZE=address,undefined
+cmake --build build-asan -j "$(nproc)"
+export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+cd build-asan
+# Left out: the benchmark smoke test (times nothing useful here) and the memory
+# estimate test (ASan's shadow memory is not the program's).
+ctest --output-on-failure -j "$(nproc)" -E '^bench\.|^e2e\.test_memory$'
