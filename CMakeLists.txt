@@ -35,3 +35,9 @@ include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# Fuzz targets: a clang build with -DINKPLAY_FUZZ=ON (scripts/fuzz.sh).
+option(INKPLAY_FUZZ "build the libFuzzer targets (clang)" OFF)
+if(INKPLAY_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

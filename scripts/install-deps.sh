@@ -10,6 +10,7 @@ packages=(
   libopenexr-dev openexr
   libtbb-dev doctest-dev libbenchmark-dev
   libtiff-tools python3 python3-openimageio python3-numpy python3-pytest
+  clang libclang-rt-14-dev
 )
 # OIIO's exported CMake target bakes in OpenCV's include dir; without the
 # package the configure step fails (platform-notes.md).

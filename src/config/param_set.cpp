@@ -158,6 +158,11 @@ void read_config_file(const std::string& path, ParamSet& params, std::vector<Dia
         return;
     }
     params.base_dir = OIIO::Filesystem::parent_path(path);
+    read_config_text(in, path, params, errors);
+}
+
+void read_config_text(std::istream& in, const std::string& path, ParamSet& params, std::vector<Diagnostic>& errors)
+{
     std::map<std::string, int> first_line;  // normalised key -> line
     std::string line;
     int number = 0;

@@ -5,6 +5,7 @@
 
 #include "config/param_table.h"
 
+#include <istream>
 #include <map>
 #include <string>
 #include <vector>
@@ -57,6 +58,10 @@ private:
 /// Reads a thesis config file (4.2.2) into `params`; problems go to `errors`, all of
 /// them in one pass.
 void read_config_file(const std::string& path, ParamSet& params, std::vector<Diagnostic>& errors);
+
+/// The same for config text in memory; `name` stands for the file in messages.
+void read_config_text(std::istream& text, const std::string& name, ParamSet& params,
+                      std::vector<Diagnostic>& errors);
 
 /// Applies one `key=value[,value...]` override from --set.
 void apply_override(const std::string& assignment, ParamSet& params, std::vector<Diagnostic>& errors);
