@@ -122,15 +122,20 @@ void run_job(const Job& job, Reporter& reporter)
     int start_steps = 0;  // steps of that frame already run
     std::optional<sim::Simulation> resumed;
     if (job.resume || !job.resume_from.empty()) {
-        std::string rejected, from = job.resume_from;
-        if (from.empty()) {
-            auto newest = io::newest_valid_checkpoint(checkpoint, rejected);
-            if (!newest)
+        std::optional<io::LoadedCheckpoint> loaded;
+        if (job.resume_from.empty()) {
+            std::string rejected;
+            loaded = io::load_newest_checkpoint(checkpoint, rejected);
+            if (!loaded)
                 throw Error(ErrorKind::input_missing, "--resume: no valid checkpoint " + checkpoint
                                                           + (rejected.empty() ? "" : " (" + rejected + ")"));
-            from = *newest;
+        } else {
+            auto [state, info] = io::read_checkpoint(job.resume_from);
+            loaded = io::LoadedCheckpoint{job.resume_from, std::move(state), std::move(info)};
         }
-        auto [state, saved] = io::read_checkpoint(from);
+        const std::string& from = loaded->path;
+        sim::State& state = loaded->state;
+        const io::CheckpointInfo& saved = loaded->info;
         check_resumable(saved, from, state_params, input_id);
         if (state.width() != width || state.height() != height)
             throw Error(ErrorKind::config, format("{} is {}x{}, the input {}x{}", from, state.width(), state.height(),

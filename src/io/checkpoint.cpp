@@ -155,14 +155,14 @@ std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path)
     return {std::move(st), std::move(info)};
 }
 
-std::optional<std::string> newest_valid_checkpoint(const std::string& path, std::string& rejected)
+std::optional<LoadedCheckpoint> load_newest_checkpoint(const std::string& path, std::string& rejected)
 {
     for (const std::string& candidate : {path, previous_checkpoint_name(path)}) {
         if (!fs::exists(candidate))
             continue;
         try {
-            read_checkpoint(candidate);
-            return candidate;
+            auto [state, info] = read_checkpoint(candidate);
+            return LoadedCheckpoint{candidate, std::move(state), std::move(info)};
         } catch (const Error& e) {
             rejected += std::string(rejected.empty() ? "" : "; ") + e.what();
         }

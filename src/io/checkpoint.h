@@ -26,9 +26,17 @@ void write_checkpoint(const std::string& path, const sim::State& state, const Ch
 /// Error(input_corrupt) naming the file when it is not a valid checkpoint.
 std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path);
 
-/// The newest valid checkpoint of `path`: itself, else the previous one kept beside
-/// it; nullopt when there is neither. `rejected` collects why a file was passed over.
-std::optional<std::string> newest_valid_checkpoint(const std::string& path, std::string& rejected);
+/// A checkpoint read and verified, and the file it came from.
+struct LoadedCheckpoint {
+    std::string path;
+    sim::State state;
+    CheckpointInfo info;
+};
+
+/// The newest valid checkpoint of `path`, read: itself, else the previous one kept
+/// beside it; nullopt when there is neither. `rejected` collects why a file was passed
+/// over.
+std::optional<LoadedCheckpoint> load_newest_checkpoint(const std::string& path, std::string& rejected);
 
 std::string previous_checkpoint_name(const std::string& path);
 
