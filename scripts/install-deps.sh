@@ -11,6 +11,7 @@ packages=(
   libtbb-dev doctest-dev libbenchmark-dev
   libtiff-tools python3 python3-openimageio python3-numpy python3-pytest
   clang libclang-rt-14-dev
+  slurm-wlm munge
 )
 # OIIO's exported CMake target bakes in OpenCV's include dir; without the
 # package the configure step fails (platform-notes.md).
