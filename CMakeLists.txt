@@ -28,8 +28,12 @@ endif()
 
 include(cmake/Dependencies.cmake)
 
+# The host plugins (plugins/) link the same static libraries into shared objects.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 add_subdirectory(src)
 add_subdirectory(bench)
+add_subdirectory(plugins)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -12,6 +12,7 @@ packages=(
   libtiff-tools python3 python3-openimageio python3-numpy python3-pytest
   clang libclang-rt-14-dev
   slurm-wlm munge
+  frei0r-plugins-dev pybind11-dev python3-dev ffmpeg melt
 )
 # OIIO's exported CMake target bakes in OpenCV's include dir; without the
 # package the configure step fails (platform-notes.md).

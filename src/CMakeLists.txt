@@ -7,8 +7,13 @@ target_include_directories(inkplay_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_library(inkplay_sim STATIC
   sim/state.cpp sim/stamp.cpp sim/paper.cpp sim/simulation.cpp sim/render.cpp
   sim/deposit.cpp sim/seep.cpp sim/blocking.cpp sim/collide.cpp sim/stream.cpp
-  sim/macroscopic.cpp sim/advect.cpp sim/fixture.cpp sim/traffic.cpp)
+  sim/macroscopic.cpp sim/advect.cpp sim/fixture.cpp sim/traffic.cpp sim/parallel.cpp)
 target_link_libraries(inkplay_sim PUBLIC inkplay_common TBB::tbb)
+# The ThreadSanitizer stage runs the scheduler on std::threads (sim/parallel.h).
+option(INKPLAY_STD_THREADS "run sim/ on std::threads instead of TBB (for ThreadSanitizer)" OFF)
+if(INKPLAY_STD_THREADS)
+  target_compile_definitions(inkplay_sim PRIVATE INKPLAY_STD_THREADS)
+endif()
 
 # config/: the parameter table and the thesis config-file parser.
 add_library(inkplay_config STATIC config/param_table.cpp config/param_set.cpp)
@@ -25,7 +30,7 @@ target_link_libraries(inkplay_io PUBLIC inkplay_sim OpenImageIO::OpenImageIO)
 
 # app/: the frame loop.
 add_library(inkplay_app STATIC
-  app/ink_params.cpp app/reporter.cpp app/frame_source.cpp app/frame_sink.cpp
+  app/ink_params.cpp app/ink_session.cpp app/reporter.cpp app/frame_source.cpp app/frame_sink.cpp
   app/paper_setup.cpp app/shot_checkpoint.cpp app/frame_writer_thread.cpp app/interrupt.cpp app/keyboard.cpp app/thumbnail.cpp app/memory_estimate.cpp app/frame_loop.cpp)
 target_link_libraries(inkplay_app PUBLIC inkplay_config inkplay_color inkplay_io)
 target_compile_definitions(inkplay_app PUBLIC INKPLAY_VERSION="${PROJECT_VERSION}")

@@ -2,13 +2,19 @@ find_package(doctest CONFIG REQUIRED)
 include(doctest)
 
 # Unit tests: doctest, one file per unit under test.
+# The model's tests are a binary of their own: the ThreadSanitizer stage builds only it.
+add_executable(inkplay-sim-unit
+  unit/main.cpp
+  unit/sim_conservation_test.cpp unit/sim_flow_test.cpp unit/sim_effects_test.cpp unit/sim_determinism_test.cpp
+  unit/sim_tiles_test.cpp)
 add_executable(inkplay-unit
   unit/main.cpp
-  unit/sim_conservation_test.cpp unit/sim_flow_test.cpp unit/sim_effects_test.cpp unit/sim_determinism_test.cpp unit/sim_tiles_test.cpp
   unit/thumbnail_test.cpp unit/config_test.cpp unit/color_test.cpp unit/sequence_test.cpp unit/frame_io_test.cpp)
-target_link_libraries(inkplay-unit PRIVATE inkplay_app doctest::doctest)
-target_compile_definitions(inkplay-unit PRIVATE INKPLAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-doctest_discover_tests(inkplay-unit)
+foreach(unit inkplay-sim-unit inkplay-unit)
+  target_link_libraries(${unit} PRIVATE inkplay_app doctest::doctest)
+  target_compile_definitions(${unit} PRIVATE INKPLAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  doctest_discover_tests(${unit})
+endforeach()
 
 # End-to-end tests: pytest runs the real inkplay binary on files it generates.
 find_program(SYSTEM_PYTHON /usr/bin/python3 NO_DEFAULT_PATH)
@@ -18,7 +24,7 @@ foreach(test_file ${E2E_TESTS})
   add_test(NAME e2e.${name}
            COMMAND ${SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${test_file})
   set_tests_properties(e2e.${name} PROPERTIES
-    ENVIRONMENT "INKPLAY=$<TARGET_FILE:inkplay>;INKPLAY_SOURCE=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
+    ENVIRONMENT "INKPLAY=$<TARGET_FILE:inkplay>;INKPLAY_SOURCE=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;INKPLAY_FREI0R_DIR=$<TARGET_FILE_DIR:inkplay_frei0r>;INKPLAY_PYTHON_DIR=$<TARGET_FILE_DIR:inkplay_python>"
     TIMEOUT 600)
 endforeach()
 

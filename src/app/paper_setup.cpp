@@ -21,7 +21,8 @@ std::string texture_path(const config::ParamSet& params, const std::string& name
 }
 }  // namespace
 
-Paper setup_paper(const config::ParamSet& params, int width, int height, const std::string& output_dir)
+Paper setup_paper(const config::ParamSet& params, int width, int height, const std::string& output_dir,
+                  bool save_generated)
 {
     using OIIO::Strutil::fmt::format;
     Paper paper;
@@ -30,6 +31,11 @@ Paper setup_paper(const config::ParamSet& params, int width, int height, const s
     const float alum_density = float(params.real("alumDensity"));
     const float pin_density = float(params.real("pinningDensity"));
     const float pin_length = float(params.real("pinningLength"));
+    if (!save_generated) {
+        paper.alum = sim::generate_alum(width, height, seed, alum_density);
+        paper.pinning = sim::generate_pinning(width, height, seed, pin_density, pin_length);
+        return paper;
+    }
     paper.alum = io::load_or_generate(
         texture_path(params, "alumTexture", output_dir), width, height,
         format("alum seed={} density={:g}", seed, alum_density),

@@ -17,6 +17,9 @@ struct Paper {
 
 /// Paths set in a config file are relative to it; defaults and --set values are
 /// relative to the output folder, so generated textures travel with the frames.
-Paper setup_paper(const config::ParamSet& params, int width, int height, const std::string& output_dir);
+/// Without `save_generated` (the host plugins), alum and pinning are generated in
+/// memory and no file is read or written for them; the grain is still a file.
+Paper setup_paper(const config::ParamSet& params, int width, int height, const std::string& output_dir,
+                  bool save_generated = true);
 
 }  // namespace inkplay::app

@@ -38,18 +38,6 @@ std::string find_shipped_colorconfig()
     return beside_binary("ocio/config.ocio");  // named in the error if missing
 }
 
-config::ParamSet resolve_params(const std::string& config_file, const std::vector<std::string>& sets)
-{
-    config::ParamSet params;
-    std::vector<config::Diagnostic> errors;
-    if (!config_file.empty())
-        config::read_config_file(config_file, params, errors);
-    for (const auto& s : sets)
-        config::apply_override(s, params, errors);
-    config::throw_if_errors(errors);
-    return params;
-}
-
 app::Job make_job(const cli::Options& o)
 {
     app::Job job;
@@ -67,7 +55,7 @@ app::Job make_job(const cli::Options& o)
             throw Error(ErrorKind::usage, "no arguments, and no config.txt beside the binary (looked for "
                                               + job.config_file + "); see inkplay --help");
     }
-    job.params = resolve_params(job.config_file, o.sets);
+    job.params = config::resolve_params(job.config_file, o.sets);
     job.output = o.output;
     if (!o.frames.empty())
         job.frames = io::parse_frame_range(o.frames);
@@ -113,7 +101,7 @@ int run(int argc, const char** argv)
         return 0;
     }
     if (!o.check.empty()) {
-        const config::ParamSet params = resolve_params(o.check, o.sets);
+        const config::ParamSet params = config::resolve_params(o.check, o.sets);
         cli::print_resolved(params, stdout);
         std::printf("%s: ok\n", o.check.c_str());
         return 0;

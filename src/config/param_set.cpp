@@ -215,4 +215,16 @@ void throw_if_errors(const std::vector<Diagnostic>& errors)
     throw Error(ErrorKind::config, message);
 }
 
+ParamSet resolve_params(const std::string& config_file, const std::vector<std::string>& sets)
+{
+    ParamSet params;
+    std::vector<Diagnostic> errors;
+    if (!config_file.empty())
+        read_config_file(config_file, params, errors);
+    for (const auto& s : sets)
+        apply_override(s, params, errors);
+    throw_if_errors(errors);
+    return params;
+}
+
 }  // namespace inkplay::config

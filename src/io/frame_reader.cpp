@@ -1,5 +1,7 @@
 #include "io/frame_reader.h"
 
+#include "sim/stamp.h"
+
 #include "common/error.h"
 
 #include <OpenImageIO/filesystem.h>
@@ -146,14 +148,8 @@ RawFrame read_frame(const std::string& path, const ReadOptions& options)
 
     // EXR is always associated; a TIFF says so unless it reports unassociated alpha.
     const bool associated = frame.alpha && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
-    if (associated) {
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                const float a = frame.alpha->at(x, y);
-                for (int c = 0; c < 3; ++c)
-                    frame.rgb[c].at(x, y) = a > 0.f ? frame.rgb[c].at(x, y) / a : 0.f;
-            }
-    }
+    if (associated)
+        sim::unpremultiply(frame.rgb, *frame.alpha);
     return frame;
 }
 

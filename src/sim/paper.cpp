@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/parallel_for.h>
+#include "sim/parallel.h"
 
 namespace inkplay::sim {
 
@@ -27,7 +27,7 @@ float segment_distance(float px, float py, float ax, float ay, float bx, float b
 
 template <typename F> void for_each_row(int height, F&& f)
 {
-    tbb::parallel_for(0, height, [&](int y) { f(y); });
+    parallel_for_index(size_t(height), [&](size_t y) { f(int(y)); });
 }
 }  // namespace
 

@@ -3,7 +3,7 @@
 #include "common/error.h"
 #include "sim/math.h"
 
-#include <tbb/parallel_for.h>
+#include "sim/parallel.h"
 
 namespace inkplay::sim {
 
@@ -14,7 +14,8 @@ Rendered render(const State& st, const InkParams& params)
     Rendered out;
     for (auto& p : out.rgba)
         p.allocate(width, height);  // every site is written below
-    tbb::parallel_for(0, height, [&](int y) {
+    parallel_for_index(size_t(height), [&](size_t row) {
+        const int y = int(row);
         for (int x = 0; x < width; ++x) {
             if (params.boundary_trimming
                 && st.rho_trim.at(x, y) + params.trim_scale * (st.grain.at(x, y) + params.trim_bias) < 0.f) {

@@ -6,8 +6,7 @@
 #include <string>
 #include <utility>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "sim/parallel.h"
 
 namespace inkplay::sim {
 
@@ -63,17 +62,14 @@ template <typename Phase> void Simulation::for_tiles(const std::vector<int>& til
 {
     // Each phase writes only its own tile's sites from planes it does not write, so
     // neither the tiling nor the order of tiles changes a bit of the result.
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i)
-            phase(m_tiles[tiles[i]], m_books[tiles[i]]);
-    });
+    parallel_for_index(tiles.size(), [&](size_t i) { phase(m_tiles[tiles[i]], m_books[tiles[i]]); });
 }
 
 void Simulation::scan_for_water()
 {
     const State& st = m_state;
     m_water_now.assign(m_tiles.size(), 0);
-    tbb::parallel_for(size_t(0), m_tiles.size(), [&](size_t t) {
+    parallel_for_index(m_tiles.size(), [&](size_t t) {
         const Tile& tile = m_tiles[t];
         bool water = false;
         for (int y = tile.y0; y < tile.y1 && !water; ++y)

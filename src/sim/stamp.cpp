@@ -59,4 +59,14 @@ Stamp build_stamp(const FramePixels& frame, const StampRules& rules, Channels ch
     return stamp;
 }
 
+void unpremultiply(std::array<Plane, 3>& rgb, const Plane& alpha)
+{
+    for (int y = 0; y < alpha.height(); ++y)
+        for (int x = 0; x < alpha.width(); ++x) {
+            const float a = alpha.at(x, y);
+            for (int c = 0; c < 3; ++c)
+                rgb[c].at(x, y) = a > 0.f ? rgb[c].at(x, y) / a : 0.f;
+        }
+}
+
 }  // namespace inkplay::sim

@@ -32,6 +32,10 @@ struct FramePixels {
     std::optional<Plane> glue;   ///< an EXR `glue` layer wins over glueAmount
 };
 
+/// Associated (premultiplied) colour to the straight colour the stamp takes: RGB / A,
+/// 0 where A is 0.
+void unpremultiply(std::array<Plane, 3>& rgb, const Plane& alpha);
+
 /// Thesis 4.3.1's alpha rules and the deposit amounts.
 struct StampRules {
     bool alpha_from_image = false;            ///< black is transparent: alpha = max(R, G, B)

@@ -1,0 +1,22 @@
+# Host plugins (issue #6) over the same libraries as the CLI (README "Host plugins").
+
+# frei0r filter: build/frei0r-1/inkplay.so, found by ffmpeg and melt through FREI0R_PATH.
+find_path(FREI0R_INCLUDE_DIR frei0r.h REQUIRED)
+add_library(inkplay_frei0r MODULE frei0r/inkplay_frei0r.cpp)
+target_include_directories(inkplay_frei0r PRIVATE ${FREI0R_INCLUDE_DIR})
+target_link_libraries(inkplay_frei0r PRIVATE inkplay_app)
+# Only the f0r_* entry points are exported: our symbols cannot clash with the host's.
+target_link_options(inkplay_frei0r PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/frei0r/exports.map
+                    -Wl,--no-undefined)
+set_target_properties(inkplay_frei0r PROPERTIES PREFIX "" OUTPUT_NAME inkplay
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/frei0r-1)
+
+# Python module: build/python/inkplay.cpython-*.so, for Debian's /usr/bin/python3.
+set(PYBIND11_FINDPYTHON ON)
+set(Python_EXECUTABLE /usr/bin/python3)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+pybind11_add_module(inkplay_python NO_EXTRAS python/inkplay_module.cpp)  # no LTO: quick links, quiet builds
+target_link_libraries(inkplay_python PRIVATE inkplay_app)
+target_compile_definitions(inkplay_python PRIVATE INKPLAY_SOURCE_OCIO="${PROJECT_SOURCE_DIR}/ocio/config.ocio")
+set_target_properties(inkplay_python PROPERTIES OUTPUT_NAME inkplay
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)

@@ -1,0 +1,274 @@
+// The InkPlay frei0r filter: every frame the host hands in is a stamp (RGBA, alpha by
+// the thesis' rules), the simulation advances stepsPerFrame steps, and the rendered
+// ink is the output frame. One simulation per instance; time going backwards (a seek)
+// starts it again, the same time twice gives the same frame again without stepping.
+//
+// frei0r wants every double parameter in [0, 1]: each exposed parameter maps 0..1
+// linearly onto a slider range inside the parameter table's own range (the
+// explanation says which). `config` loads a thesis config file, so every parameter
+// of the table is reachable; an exposed parameter the host sets wins over it.
+
+#include "app/ink_session.h"
+#include "common/error.h"
+#include "config/param_set.h"
+#include "config/param_table.h"
+
+extern "C" {  // frei0r.h declares C functions without saying so
+#include <frei0r.h>
+}
+
+#include <OpenImageIO/strutil.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace {
+
+using inkplay::config::ParamType;
+
+struct Exposed {
+    const char* name;  ///< in the parameter table
+    double lo, hi;     ///< what 0 and 1 mean
+};
+
+// The main physical parameters (issue #6), with slider ranges inside the table's.
+const Exposed kExposed[] = {
+    {"omega", 0.05, 1.95},      {"speedScale", 0.1, 4},    {"waterAmount", 0, 10},    {"glueAmount", 0, 1},
+    {"epsilonS", 0, 0.1},       {"epsilonB", 0, 1},        {"stepsPerFrame", 1, 100}, {"seed", 0, 100000},
+    {"alphaFromImage", 0, 1},   {"invertAlpha", 0, 1},     {"boundaryTrimming", 0, 1}};
+constexpr int kExposedCount = int(sizeof kExposed / sizeof kExposed[0]);
+constexpr int kConfigParam = 0;  // then the exposed ones, from index 1
+
+const inkplay::config::ParamDef& def_of(int exposed)
+{
+    return *inkplay::config::find_param(kExposed[exposed].name);
+}
+
+std::string explanation(int exposed)
+{
+    const auto& def = def_of(exposed);
+    if (def.type == ParamType::boolean)
+        return def.description + " (default " + def.default_value + ")";
+    return OIIO::Strutil::fmt::format("{} (0..1 = {:g}..{:g}; default {})", def.description, kExposed[exposed].lo,
+                                      kExposed[exposed].hi, def.default_value);
+}
+
+/// The explanations live as long as the library: frei0r keeps the pointers.
+const std::vector<std::string>& explanations()
+{
+    static const std::vector<std::string> all = [] {
+        std::vector<std::string> v;
+        for (int i = 0; i < kExposedCount; ++i)
+            v.push_back(explanation(i));
+        return v;
+    }();
+    return all;
+}
+
+struct Instance {
+    int width = 0, height = 0;
+    std::string config;                                  ///< a thesis config file, or ""
+    std::optional<double> values[kExposedCount];         ///< set by the host, 0..1
+    std::unique_ptr<inkplay::app::InkSession> session;   ///< made at the first frame
+    std::string failed;                                  ///< why the settings do not run
+    double last_time = -1;
+    std::vector<uint32_t> last_output;
+
+    /// `key=value` for each exposed parameter the host set.
+    std::vector<std::string> assignments() const
+    {
+        std::vector<std::string> out;
+        for (int i = 0; i < kExposedCount; ++i) {
+            if (!values[i])
+                continue;
+            const double v = kExposed[i].lo + *values[i] * (kExposed[i].hi - kExposed[i].lo);
+            const auto type = def_of(i).type;
+            std::string text = type == ParamType::boolean   ? (*values[i] >= 0.5 ? "true" : "false")
+                               : type == ParamType::integer ? std::to_string(std::llround(v))
+                                                            : OIIO::Strutil::fmt::format("{:.9g}", v);
+            out.push_back(std::string(kExposed[i].name) + "=" + text);
+        }
+        return out;
+    }
+
+    void restart()
+    {
+        session.reset();
+        failed.clear();
+        last_time = -1;
+    }
+
+    /// The session for the current settings; on bad settings, says why once on stderr.
+    inkplay::app::InkSession* ready()
+    {
+        if (session || !failed.empty())
+            return session.get();
+        try {
+            auto params = inkplay::config::resolve_params(config, assignments());
+            session = std::make_unique<inkplay::app::InkSession>(std::move(params), width, height);
+            for (const auto& w : session->warnings())
+                std::fprintf(stderr, "inkplay frei0r: warning: %s\n", w.c_str());
+        } catch (const std::exception& e) {
+            failed = e.what();
+            std::fprintf(stderr, "inkplay frei0r: %s (frames pass through unchanged)\n", failed.c_str());
+        }
+        return session.get();
+    }
+};
+
+/// frei0r RGBA8888: bytes R, G, B, A in memory order.
+inkplay::sim::FramePixels pixels_of(const uint32_t* frame, int width, int height)
+{
+    inkplay::sim::FramePixels px;
+    for (auto& p : px.rgb)
+        p.reset(width, height);
+    px.alpha.emplace(width, height);
+    const auto* bytes = reinterpret_cast<const unsigned char*>(frame);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const unsigned char* b = bytes + (size_t(y) * width + x) * 4;
+            for (int c = 0; c < 3; ++c)
+                px.rgb[c].at(x, y) = b[c] / 255.f;  // sRGB bytes are the working space (thesis: byte/255)
+            px.alpha->at(x, y) = b[3] / 255.f;
+        }
+    return px;
+}
+
+void write_frame(const inkplay::sim::Rendered& image, int width, int height, uint32_t* frame)
+{
+    auto* bytes = reinterpret_cast<unsigned char*>(frame);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            unsigned char* b = bytes + (size_t(y) * width + x) * 4;
+            for (int c = 0; c < 4; ++c)  // straight alpha, as frei0r hosts expect
+                b[c] = (unsigned char)std::lround(std::fmin(std::fmax(image.rgba[c].at(x, y), 0.f), 1.f) * 255.f);
+        }
+}
+
+}  // namespace
+
+extern "C" {
+
+int f0r_init() { return 1; }
+void f0r_deinit() {}
+
+void f0r_get_plugin_info(f0r_plugin_info_t* info)
+{
+    info->name = "inkplay";
+    info->author = "InkPlay";
+    info->plugin_type = F0R_PLUGIN_TYPE_FILTER;
+    info->color_model = F0R_COLOR_MODEL_RGBA8888;
+    info->frei0r_version = FREI0R_MAJOR_VERSION;
+    info->major_version = 0;
+    info->minor_version = 1;
+    info->num_params = 1 + kExposedCount;
+    info->explanation = "Ink and watercolour on absorbent paper (MoXi lattice-Boltzmann model): each frame's "
+                        "alpha deposits ink that bleeds and dries";
+}
+
+void f0r_get_param_info(f0r_param_info_t* info, int index)
+{
+    if (index == kConfigParam) {
+        info->name = "config";
+        info->type = F0R_PARAM_STRING;
+        info->explanation = "a thesis config file (inkplay -c lists every parameter); the parameters below win";
+        return;
+    }
+    const int i = index - 1;
+    if (i < 0 || i >= kExposedCount)
+        return;
+    info->name = kExposed[i].name;
+    info->type = def_of(i).type == ParamType::boolean ? F0R_PARAM_BOOL : F0R_PARAM_DOUBLE;
+    info->explanation = explanations()[i].c_str();
+}
+
+f0r_instance_t f0r_construct(unsigned int width, unsigned int height)
+{
+    if (width == 0 || height == 0)
+        return nullptr;
+    auto* in = new Instance;
+    in->width = int(width);
+    in->height = int(height);
+    return in;
+}
+
+void f0r_destruct(f0r_instance_t instance) { delete static_cast<Instance*>(instance); }
+
+void f0r_set_param_value(f0r_instance_t instance, f0r_param_t param, int index)
+{
+    auto* in = static_cast<Instance*>(instance);
+    if (index == kConfigParam) {
+        const char* text = *static_cast<f0r_param_string*>(param);
+        const std::string config = text ? text : "";
+        if (config != in->config) {
+            in->config = config;
+            in->restart();
+        }
+        return;
+    }
+    const int i = index - 1;
+    if (i < 0 || i >= kExposedCount)
+        return;
+    const double v = std::fmin(std::fmax(*static_cast<double*>(param), 0.0), 1.0);
+    if (in->values[i] != v) {  // other settings are another simulation
+        in->values[i] = v;
+        in->restart();
+    }
+}
+
+void f0r_get_param_value(f0r_instance_t instance, f0r_param_t param, int index)
+{
+    auto* in = static_cast<Instance*>(instance);
+    if (index == kConfigParam) {
+        *static_cast<f0r_param_string*>(param) = const_cast<char*>(in->config.c_str());
+        return;
+    }
+    const int i = index - 1;
+    if (i < 0 || i >= kExposedCount)
+        return;
+    double value = 0;
+    if (in->values[i]) {
+        value = *in->values[i];
+    } else {  // the table's default, on the slider
+        const auto& def = def_of(i);
+        const double d = def.type == ParamType::boolean ? (def.default_value == "true" ? 1.0 : 0.0)
+                                                        : std::stod(def.default_value);
+        value = def.type == ParamType::boolean ? d : (d - kExposed[i].lo) / (kExposed[i].hi - kExposed[i].lo);
+    }
+    *static_cast<double*>(param) = value;
+}
+
+void f0r_update(f0r_instance_t instance, double time, const uint32_t* inframe, uint32_t* outframe)
+{
+    auto* in = static_cast<Instance*>(instance);
+    const size_t n = size_t(in->width) * size_t(in->height);
+    if (time < in->last_time)  // a seek backwards: the ink of later frames must not be there
+        in->restart();
+    if (time == in->last_time && in->last_output.size() == n) {  // the same frame asked for again
+        std::copy(in->last_output.begin(), in->last_output.end(), outframe);
+        return;
+    }
+    inkplay::app::InkSession* session = in->ready();
+    if (!session) {
+        std::copy(inframe, inframe + n, outframe);
+        return;
+    }
+    try {
+        session->deposit(pixels_of(inframe, in->width, in->height));
+        session->step();
+        write_frame(session->render(), in->width, in->height, outframe);
+    } catch (const std::exception& e) {  // a diverged simulation: say so, pass the frame through
+        std::fprintf(stderr, "inkplay frei0r: at t=%g: %s\n", time, e.what());
+        in->failed = e.what();
+        in->session.reset();
+        std::copy(inframe, inframe + n, outframe);
+    }
+    in->last_time = time;
+    in->last_output.assign(outframe, outframe + n);
+}
+
+}  // extern "C"

@@ -1,0 +1,159 @@
+"""The frei0r filter (plugins/frei0r) in its real hosts: Debian's ffmpeg and melt (MLT),
+with FREI0R_PATH pointing at the build. Ink appears where the clip had alpha and
+nowhere else, and a second run gives the same frames."""
+import ctypes
+import os
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import SOURCE, read_image, stroke_rgba, write_image
+
+FREI0R_DIR = os.environ.get("INKPLAY_FREI0R_DIR", os.path.join(SOURCE, "build", "frei0r-1"))
+W, H, FRAMES = 64, 48, 6
+# frei0r parameters are 0..1 (the plugin's explanations give each range): here
+# stepsPerFrame 0.05 -> 6 steps, omega 0.66 -> 1.304.
+PARAMS = {"stepsPerFrame": 0.05, "omega": 0.66}
+
+
+def host_env():
+    assert os.path.exists(os.path.join(FREI0R_DIR, "inkplay.so")), FREI0R_DIR
+    return dict(os.environ, FREI0R_PATH=FREI0R_DIR)
+
+
+def clip(folder):
+    """Six RGBA PNG frames: a stroke on the left moving down, transparent elsewhere."""
+    for i in range(FRAMES):
+        write_image(str(folder / ("in.%04d.png" % (i + 1))), stroke_rgba(w=W, h=H, cx=16, cy=12 + 4 * i, r=5))
+    return str(folder / "in.%04d.png")
+
+
+def frames(folder, prefix):
+    return [read_image(str(folder / ("%s.%04d.png" % (prefix, i + 1))))[0] for i in range(FRAMES)]
+
+
+def check_ink(out):
+    last = out[-1]
+    assert last.shape == (H, W, 4)
+    assert last[12:32, 10:22, 3].max() > 0.5  # ink on the stroke's path
+    assert np.all(last[:, 40:, 3] == 0)  # no alpha in: no ink out
+    # ink stays where it bled: the first frame's stroke is still in the last frame
+    assert last[12, 16, 3] > 0.3
+    assert not np.array_equal(out[0], out[-1])  # it moved on from frame to frame
+
+
+def run_ffmpeg(folder, prefix, pattern):
+    assert shutil.which("ffmpeg"), "ffmpeg is installed by scripts/install-deps.sh"
+    # ffmpeg takes the parameters in order: config (left empty), then omega, speedScale,
+    # waterAmount, glueAmount, epsilonS, epsilonB, stepsPerFrame.
+    params = "|%g|0.4615|0.25|0.3|0.01|0.5|%g" % (PARAMS["omega"], PARAMS["stepsPerFrame"])
+    p = subprocess.run(["ffmpeg", "-v", "error", "-nostdin", "-y", "-i", pattern, "-vf",
+                        "frei0r=filter_name=inkplay:filter_params=" + params, "-pix_fmt", "rgba",
+                        str(folder / (prefix + ".%04d.png"))], env=host_env(), capture_output=True, text=True,
+                       timeout=300)
+    assert p.returncode == 0, p.stderr
+    return frames(folder, prefix)
+
+
+def test_ffmpeg_runs_the_filter_on_a_clip(tmp):
+    pattern = clip(tmp)
+    one = run_ffmpeg(tmp, "a", pattern)
+    check_ink(one)
+    assert np.all(one[-1][:, 40:, :3] == 1)  # bare white paper (MLT zeroes transparent colour)
+    two = run_ffmpeg(tmp, "b", pattern)
+    for x, y in zip(one, two):
+        assert np.array_equal(x, y)
+
+
+def run_melt(folder, prefix, pattern, extra=()):
+    assert shutil.which("melt"), "melt is installed by scripts/install-deps.sh"
+    movie = str(folder / "clip.mov")  # MLT reads stills through Qt, which wants X: a movie with alpha instead
+    if not os.path.exists(movie):
+        p = subprocess.run(["ffmpeg", "-v", "error", "-nostdin", "-y", "-i", pattern, "-c:v", "qtrle", movie],
+                           capture_output=True, text=True, timeout=120)
+        assert p.returncode == 0, p.stderr
+    # MLT names frei0r parameters by their names.
+    args = ["melt", "-quiet", movie, "-filter", "frei0r.inkplay"]
+    args += ["%s=%g" % kv for kv in PARAMS.items()] + list(extra)
+    args += ["-consumer", "avformat:" + str(folder / (prefix + ".%04d.png")), "vcodec=png", "pix_fmt=rgba",
+             "real_time=0", "terminate_on_pause=1"]
+    p = subprocess.run(args, env=host_env(), capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+    assert p.returncode == 0, p.stderr
+    return frames(folder, prefix)
+
+
+def test_melt_runs_the_filter_on_a_clip(tmp):
+    pattern = clip(tmp)
+    one = run_melt(tmp, "m", pattern)
+    check_ink(one)
+    two = run_melt(tmp, "n", pattern)
+    for x, y in zip(one, two):
+        assert np.array_equal(x, y)
+
+
+def test_a_config_file_reaches_every_parameter(tmp):
+    pattern = clip(tmp)
+    plain = run_melt(tmp, "p", pattern)
+    cfg = tmp / "ink.cfg"
+    cfg.write_text("waterAmount, 6\nepsilonB, 0.9\n")
+    wetter = run_melt(tmp, "q", pattern, ["config=" + str(cfg)])
+    assert not np.array_equal(plain[-1], wetter[-1])
+    assert (wetter[-1][..., 3] > 0).sum() > (plain[-1][..., 3] > 0).sum()  # more water spreads further
+
+
+class Frei0r:
+    """The plugin driven through its C interface, as a host does (ctypes)."""
+
+    class ParamInfo(ctypes.Structure):
+        _fields_ = [("name", ctypes.c_char_p), ("type", ctypes.c_int), ("explanation", ctypes.c_char_p)]
+
+    def __init__(self):
+        self.lib = ctypes.CDLL(os.path.join(FREI0R_DIR, "inkplay.so"))
+        self.lib.f0r_construct.restype = ctypes.c_void_p
+        self.lib.f0r_construct.argtypes = [ctypes.c_uint, ctypes.c_uint]
+        self.lib.f0r_update.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_void_p, ctypes.c_void_p]
+        self.lib.f0r_set_param_value.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int]
+        self.lib.f0r_get_param_info.argtypes = [ctypes.POINTER(self.ParamInfo), ctypes.c_int]
+        self.lib.f0r_destruct.argtypes = [ctypes.c_void_p]
+        assert self.lib.f0r_init() == 1
+
+    def params(self):
+        out = []
+        for i in range(12):
+            info = self.ParamInfo()
+            self.lib.f0r_get_param_info(ctypes.byref(info), i)
+            out.append((info.name.decode(), info.type, info.explanation.decode()))
+        return out
+
+    def update(self, instance, time, frame):
+        out = np.zeros_like(frame)
+        self.lib.f0r_update(instance, time, frame.ctypes.data, out.ctypes.data)
+        return out
+
+
+def rgba8(i):
+    return (stroke_rgba(w=W, h=H, cx=16, cy=12 + 4 * i, r=5) * 255 + 0.5).astype(np.uint8)
+
+
+def test_parameters_come_from_the_table_with_their_ranges():
+    params = Frei0r().params()
+    assert params[0][0] == "config" and params[0][1] == 4  # F0R_PARAM_STRING
+    omega = dict((n, e) for n, _, e in params)["omega"]
+    assert "relaxation" in omega.lower() and "0.05..1.95" in omega and "default 1.3" in omega
+    assert dict((n, t) for n, t, _ in params)["boundaryTrimming"] == 0  # F0R_PARAM_BOOL
+
+
+def test_a_seek_backwards_restarts_and_the_same_time_repeats_the_frame():
+    host = Frei0r()
+    instance = host.lib.f0r_construct(W, H)
+    steps = ctypes.c_double(0.05)
+    host.lib.f0r_set_param_value(instance, ctypes.byref(steps), 7)  # stepsPerFrame
+    first = [host.update(instance, t / 25, rgba8(t)) for t in range(4)]
+    assert not np.array_equal(first[0], first[3])
+    again = host.update(instance, 3 / 25, rgba8(3))  # asked for the same frame: no steps
+    assert np.array_equal(again, first[3])
+    after_seek = [host.update(instance, t / 25, rgba8(t)) for t in range(2)]  # time went down: start again
+    assert np.array_equal(after_seek[0], first[0]) and np.array_equal(after_seek[1], first[1])
+    host.lib.f0r_destruct(instance)

@@ -1,0 +1,147 @@
+"""The `inkplay` Python module (plugins/python): a shot driven from Python gives the
+CLI's frames bit for bit; maps come back as NumPy arrays (views where they can be);
+checkpoints round-trip; errors are exceptions with the CLI's messages."""
+import os
+import re
+import subprocess
+import sys
+
+import numpy as np
+import OpenImageIO as oiio
+import pytest
+
+from conftest import SOURCE, read_image, run, stroke_rgba, write_image
+
+sys.path.insert(0, os.environ.get("INKPLAY_PYTHON_DIR", os.path.join(SOURCE, "build", "python")))
+import inkplay  # noqa: E402
+
+SETTINGS = dict(stepsPerFrame=3, outputDataType="float")
+
+
+def shot(folder, n=4, w=64, h=48):
+    paths = []
+    for i in range(1, n + 1):
+        paths.append(write_image(str(folder / ("s.%04d.tif" % i)), stroke_rgba(w=w, h=h, cx=10 + 8 * i, cy=24, r=6)))
+    return paths
+
+
+def as_float(path):
+    """The file's pixels as stored (straight colour), in OIIO's own conversion to float."""
+    return read_image(path)[0]
+
+
+def test_a_shot_driven_from_python_matches_the_cli_bit_for_bit(tmp):
+    paths = shot(tmp)
+    rc, _, err = run(tmp / "s.#.tif", "-o", tmp / "cli.#.exr", "--set", "stepsPerFrame=3", "--set",
+                     "outputDataType=float", "-q")
+    assert rc == 0, err
+    sim = inkplay.Simulation(64, 48, paper_dir=str(tmp), **SETTINGS)
+    for i, path in enumerate(paths, start=1):
+        if i % 2:
+            sim.deposit(as_float(path))  # a NumPy array in the working space (8-bit sRGB: byte/255)
+        else:
+            sim.deposit_file(path)  # or exactly the CLI's reading
+        sim.step()
+        sim.write(str(tmp / ("py.%04d.exr" % i)))
+    assert sim.step_count == 12
+    for i in range(1, 5):
+        cli, _ = read_image(str(tmp / ("cli.%04d.exr" % i)))
+        py, _ = read_image(str(tmp / ("py.%04d.exr" % i)))
+        assert np.array_equal(cli, py), i
+    assert cli[..., 3].max() > 0.1  # there is ink to compare
+
+
+def test_render_is_the_frame_before_colour_conversion(tmp):
+    paths = shot(tmp, 1)
+    sim = inkplay.Simulation(64, 48, **SETTINGS)
+    sim.deposit(as_float(paths[0]))
+    sim.step(5)
+    rgba = sim.render()
+    assert rgba.shape == (48, 64, 4) and rgba.dtype == np.float32
+    assert rgba[24, 18, 3] > 0.5 and rgba[2, 60, 3] == 0  # ink on the stroke, none far from it
+    assert np.all(rgba[2, 60, :3] == 1)  # bare white paper
+    sim.write(str(tmp / "f.tif"))  # TIFF's file rule is the working space: the same numbers
+    on_disk, _ = read_image(str(tmp / "f.tif"))
+    assert np.array_equal(on_disk, rgba)
+
+
+def test_single_plane_maps_are_read_only_views_of_the_live_state(tmp):
+    paths = shot(tmp, 1)
+    sim = inkplay.Simulation(64, 48, **SETTINGS)
+    sim.deposit(as_float(paths[0]))
+    water = sim.aov("water")
+    assert water.shape == (48, 64) and not water.flags.writeable
+    before = water.copy()
+    sim.step(4)
+    assert not np.array_equal(before, water)  # the view follows the simulation
+    assert np.array_equal(water, sim.aov("water"))
+    flow = sim.aov("flow")  # several channels: a copy
+    assert flow.shape == (48, 64, 3) and flow.flags.writeable
+    assert sim.aov("velocity").shape == (48, 64, 2)
+    assert set(inkplay.aov_names) >= {"water", "velocity", "fixture", "kappa"}
+    del sim  # the view keeps the simulation alive
+    assert np.isfinite(water).all()
+
+
+def test_an_imagebuf_deposits_as_the_file_it_came_from(tmp):
+    path = write_image(str(tmp / "a.exr"), stroke_rgba(w=40, h=32, cx=20, cy=16, r=8), dtype="float",
+                       premultiply=True)
+    one = inkplay.Simulation(40, 32, **SETTINGS)
+    one.deposit(oiio.ImageBuf(path))  # ACEScg by the file rules, converted like the CLI's input
+    two = inkplay.Simulation(40, 32, **SETTINGS)
+    two.deposit_file(path)
+    one.step()
+    two.step()
+    assert np.array_equal(one.render(), two.render())
+
+
+def test_a_checkpoint_continues_exactly(tmp):
+    paths = shot(tmp, 2)
+    sim = inkplay.Simulation(64, 48, **SETTINGS)
+    sim.deposit(as_float(paths[0]))
+    sim.step()
+    sim.save_checkpoint(str(tmp / "c.exr"))
+    again = inkplay.Simulation.load_checkpoint(str(tmp / "c.exr"), **SETTINGS)
+    assert again.step_count == sim.step_count == 3
+    for s in (sim, again):
+        s.deposit(as_float(paths[1]))
+        s.step()
+    assert np.array_equal(sim.render(), again.render())
+    with pytest.raises(inkplay.Error, match="other parameters"):
+        inkplay.Simulation.load_checkpoint(str(tmp / "c.exr"), omega=1.1, **SETTINGS)
+
+
+def test_errors_are_exceptions_with_the_cli_messages_and_exit_codes(tmp):
+    with pytest.raises(inkplay.Error) as e:
+        inkplay.Simulation(8, 8, omega=2.5)
+    assert "omega" in str(e.value) and e.value.exit_code == 78
+    cli = run(tmp / "nothing.tif", "--set", "omega=2.5")[2]
+    assert str(e.value) in cli  # the same message the CLI prints
+    with pytest.raises(inkplay.Error, match="did you mean"):
+        inkplay.Simulation(8, 8, omgea=1.2)
+    bad = tmp / "bad.cfg"
+    bad.write_text("omega, 1.2\nwaterAmont, 3\n")
+    with pytest.raises(inkplay.Error, match=re.escape(str(bad)) + ":2"):
+        inkplay.Simulation(8, 8, config=str(bad))
+    sim = inkplay.Simulation(8, 8)
+    with pytest.raises(inkplay.Error, match="16x8"):
+        sim.deposit(np.zeros((8, 16, 4), np.float32))
+    with pytest.raises(inkplay.Error, match="unknown AOV"):
+        sim.aov("nope")
+    with pytest.raises(inkplay.Error) as e:
+        sim.deposit_file(str(tmp / "missing.tif"))
+    assert "missing.tif" in str(e.value) and e.value.exit_code == 66
+
+
+def test_the_readme_pipeline_script_runs(tmp):
+    readme = open(os.path.join(SOURCE, "README.md")).read()
+    script = re.search(r"```python\n(.*?)```", readme, re.S).group(1)
+    assert len(script.strip().splitlines()) <= 12
+    shot(tmp, 3)
+    (tmp / "ink").mkdir()
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(inkplay.__file__))
+    p = subprocess.run(["/usr/bin/python3", "-c", script], cwd=str(tmp), env=env, capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 0, p.stderr
+    for i in range(1, 4):
+        assert read_image(str(tmp / "ink" / ("s.%04d.exr" % i)))[0][..., 3].max() > 0
