@@ -4,8 +4,8 @@
 // starts it again, the same time twice gives the same frame again without stepping.
 //
 // frei0r wants every double parameter in [0, 1]: each exposed parameter maps 0..1
-// linearly onto a slider range inside the parameter table's own range (the
-// explanation says which). `config` loads a thesis config file, so every parameter
+// linearly onto the parameter table's range, or a slider span inside it where that
+// range is open or unbounded (the explanation says which). `config` loads a thesis config file, so every parameter
 // of the table is reachable; an exposed parameter the host sets wins over it.
 
 #include "app/ink_session.h"
@@ -32,14 +32,25 @@ using inkplay::config::ParamType;
 
 struct Exposed {
     const char* name;  ///< in the parameter table
-    double lo, hi;     ///< what 0 and 1 mean
+    /// What 1 means, where the table's range cannot be a slider's (open, unbounded or
+    /// too wide to set by hand); 0 means the table's own maximum. The low end is the
+    /// table's minimum, or `lo` where that is open.
+    double hi = 0, lo = 0;
 };
 
-// The main physical parameters (issue #6), with slider ranges inside the table's.
+// The main physical parameters (issue #6).
 const Exposed kExposed[] = {
-    {"omega", 0.05, 1.95},      {"speedScale", 0.1, 4},    {"waterAmount", 0, 10},    {"glueAmount", 0, 1},
-    {"epsilonS", 0, 0.1},       {"epsilonB", 0, 1},        {"stepsPerFrame", 1, 100}, {"seed", 0, 100000},
-    {"alphaFromImage", 0, 1},   {"invertAlpha", 0, 1},     {"boundaryTrimming", 0, 1}};
+    {"omega", 1.95, 0.05},  // the table's (0, 2) is open: stable LBGK lies strictly inside
+    {"speedScale"},
+    {"waterAmount"},
+    {"glueAmount"},
+    {"epsilonS"},
+    {"epsilonB"},
+    {"stepsPerFrame", 100},  // the table allows 100000; a slider needs a useful span
+    {"seed", 100000},        // the table's seed is unbounded
+    {"alphaFromImage"},
+    {"invertAlpha"},
+    {"boundaryTrimming"}};
 constexpr int kExposedCount = int(sizeof kExposed / sizeof kExposed[0]);
 constexpr int kConfigParam = 0;  // then the exposed ones, from index 1
 
@@ -48,13 +59,24 @@ const inkplay::config::ParamDef& def_of(int exposed)
     return *inkplay::config::find_param(kExposed[exposed].name);
 }
 
+/// The values 0 and 1 of a slider.
+double slider_lo(int exposed)
+{
+    const auto& r = def_of(exposed).range;
+    return r.min_open || !std::isfinite(r.min) ? kExposed[exposed].lo : r.min;
+}
+double slider_hi(int exposed)
+{
+    return kExposed[exposed].hi != 0 ? kExposed[exposed].hi : def_of(exposed).range.max;
+}
+
 std::string explanation(int exposed)
 {
     const auto& def = def_of(exposed);
     if (def.type == ParamType::boolean)
         return def.description + " (default " + def.default_value + ")";
-    return OIIO::Strutil::fmt::format("{} (0..1 = {:g}..{:g}; default {})", def.description, kExposed[exposed].lo,
-                                      kExposed[exposed].hi, def.default_value);
+    return OIIO::Strutil::fmt::format("{} (0..1 = {:g}..{:g}; default {})", def.description, slider_lo(exposed),
+                                      slider_hi(exposed), def.default_value);
 }
 
 /// The explanations live as long as the library: frei0r keeps the pointers.
@@ -85,7 +107,7 @@ struct Instance {
         for (int i = 0; i < kExposedCount; ++i) {
             if (!values[i])
                 continue;
-            const double v = kExposed[i].lo + *values[i] * (kExposed[i].hi - kExposed[i].lo);
+            const double v = slider_lo(i) + *values[i] * (slider_hi(i) - slider_lo(i));
             const auto type = def_of(i).type;
             std::string text = type == ParamType::boolean   ? (*values[i] >= 0.5 ? "true" : "false")
                                : type == ParamType::integer ? std::to_string(std::llround(v))
@@ -237,7 +259,7 @@ void f0r_get_param_value(f0r_instance_t instance, f0r_param_t param, int index)
         const auto& def = def_of(i);
         const double d = def.type == ParamType::boolean ? (def.default_value == "true" ? 1.0 : 0.0)
                                                         : std::stod(def.default_value);
-        value = def.type == ParamType::boolean ? d : (d - kExposed[i].lo) / (kExposed[i].hi - kExposed[i].lo);
+        value = def.type == ParamType::boolean ? d : (d - slider_lo(i)) / (slider_hi(i) - slider_lo(i));
     }
     *static_cast<double*>(param) = value;
 }
