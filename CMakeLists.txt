@@ -15,8 +15,6 @@ if(CCACHE_PROGRAM)
 endif()
 
 # Determinism: no fused multiply-adds, no fast-math, anywhere (README "Determinism").
-# -fno-trapping-math changes no value (we never trap on FP exceptions); it lets the
-# compiler turn float selects into blends, so branch-free kernels vectorise.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-fast-math)
 
 # A CI stage builds everything again with sanitizers (scripts/test-sanitizers.sh).

@@ -2,6 +2,7 @@
 
 #include "app/ink_params.h"
 #include "config/param_set.h"
+#include "sim/fast/kernels.h"
 #include "sim/paper.h"
 #include "sim/simulation.h"
 #include "sim/traffic.h"
@@ -57,9 +58,12 @@ sim::InkParams bench_params()
 }
 
 /// Water everywhere `inside(x, y)` says, on textured paper, flowing.
+bool g_reference = false;  // --reference: the plain phases instead of the fast kernels
+
 sim::Simulation wet_simulation(int w, int h, const std::function<bool(int, int)>& inside)
 {
     sim::Simulation sim(w, h, bench_params());
+    sim.set_reference_path(g_reference);
     sim.set_paper(sim::generate_alum(w, h, 2, 0.3f), sim::generate_alum(w, h, 1, 0.02f),
                   sim::generate_pinning(w, h, 1, 0.35f, 6.f));
     sim::Stamp stamp(w, h);
@@ -128,7 +132,12 @@ Result lbm_case(int w, int h, int threads, bool quick)
         });
     };
     const double t = time_per_step([&] {
-        rows([&](sim::Tile t, sim::TileBooks&) { sim::collide(st, p, t); });
+        rows([&](sim::Tile t, sim::TileBooks&) {
+            if (g_reference)
+                sim::collide(st, p, t);
+            else
+                sim::fast::collide(st, p, t);
+        });
         rows([&](sim::Tile t, sim::TileBooks& b) { sim::stream(st, p, scratch, t, b); });
         std::swap(st.f, scratch.f);
         rows([&](sim::Tile t, sim::TileBooks& b) { sim::macroscopic(st, p, t, b); });
@@ -193,20 +202,27 @@ std::vector<Result> e2e_cases(int w, int h, int threads, const std::string& inkp
 
 }  // namespace
 
-std::vector<Result> run_cases(int threads, bool quick, const std::string& inkplay)
+std::vector<Result> run_cases(int threads, const Options& options, const std::string& inkplay)
 {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    g_reference = options.reference;
+    const bool quick = options.quick;
+    auto wanted = [&](const char* name) { return options.only.empty() || options.only == name; };
     std::vector<Result> results;
     const std::vector<std::pair<int, int>> sizes =
         quick ? std::vector<std::pair<int, int>>{{72, 58}, {192, 108}}
               : std::vector<std::pair<int, int>>{{720, 576}, {1920, 1080}, {3840, 2160}};
-    for (auto [w, h] : sizes)
-        results.push_back(full_case(w, h, threads, quick));
+    if (wanted("full"))
+        for (auto [w, h] : sizes)
+            results.push_back(full_case(w, h, threads, quick));
     const int sw = quick ? 192 : 1920, sh = quick ? 108 : 1080;
-    results.push_back(stroke_case(sw, sh, threads, quick));
-    results.push_back(lbm_case(quick ? 192 : 3840, quick ? 108 : 2160, threads, quick));
-    for (const Result& r : e2e_cases(sw, sh, threads, inkplay))
-        results.push_back(r);
+    if (wanted("stroke10"))
+        results.push_back(stroke_case(sw, sh, threads, quick));
+    if (wanted("lbm"))
+        results.push_back(lbm_case(quick ? 192 : 3840, quick ? 108 : 2160, threads, quick));
+    if (!options.reference && (wanted("e2e") || wanted("e2e_nowrite")))  // the CLI runs the fast path only
+        for (const Result& r : e2e_cases(sw, sh, threads, inkplay))
+            results.push_back(r);
     return results;
 }
 

@@ -16,7 +16,13 @@ struct Result {
     std::string note;
 };
 
-/// Every case at `threads` threads; `inkplay` is the CLI for the end-to-end cases.
-std::vector<Result> run_cases(int threads, bool quick, const std::string& inkplay);
+struct Options {
+    bool quick = false;      ///< small grids, few repetitions
+    bool reference = false;  ///< the plain phases instead of the fast kernels (no e2e cases)
+    std::string only;        ///< one case, or all when empty
+};
+
+/// The cases at `threads` threads; `inkplay` is the CLI for the end-to-end cases.
+std::vector<Result> run_cases(int threads, const Options& options, const std::string& inkplay);
 
 }  // namespace inkplay::bench

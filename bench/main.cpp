@@ -6,6 +6,8 @@
 ///   inkplay-bench            a table
 ///   inkplay-bench --json     the same as a JSON array
 ///   inkplay-bench --quick    small grids, few repetitions (a smoke test)
+///   inkplay-bench --reference   the plain phases, to see what the fast kernels gain
+///   inkplay-bench --only CASE   one case (full, stroke10, lbm, e2e)
 
 #include "cases.h"
 #include "stream_triad.h"
@@ -19,22 +21,28 @@ using namespace inkplay::bench;
 
 int main(int argc, char** argv)
 {
-    bool json = false, quick = false;
+    bool json = false;
+    Options options;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--json"))
             json = true;
         else if (!std::strcmp(argv[i], "--quick"))
-            quick = true;
+            options.quick = true;
+        else if (!std::strcmp(argv[i], "--reference"))
+            options.reference = true;
+        else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
+            options.only = argv[++i];
         else {
-            std::fprintf(stderr, "usage: inkplay-bench [--json] [--quick]\n");
+            std::fprintf(stderr, "usage: inkplay-bench [--json] [--quick] [--reference] [--only CASE]\n");
             return 64;
         }
     }
+    const bool quick = options.quick;
     const std::string inkplay = std::string(argv[0]).substr(0, std::string(argv[0]).rfind('/') + 1) + "inkplay";
     std::vector<Result> results;
     for (int threads : {1, 2}) {
         const Bandwidth bw = measure_triad(threads, quick ? 40 : 400, quick ? 3 : 10);
-        for (Result r : run_cases(threads, quick, inkplay)) {
+        for (Result r : run_cases(threads, options, inkplay)) {
             r.stream_gbps = bw.real_gbps;
             results.push_back(r);
             if (!json)

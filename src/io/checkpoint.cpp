@@ -18,36 +18,6 @@ using OIIO::Strutil::fmt::format;
 
 namespace {
 
-/// Every float plane of the state with its channel name, in the file's order.
-template <typename StateT, typename F> void for_each_plane(StateT& st, F&& f)
-{
-    f("s", st.s);
-    for (int c = 0; c < st.channels.count(); ++c)
-        f(format("ps.{}", c), st.ps[c]);
-    for (int i = 0; i < sim::d2q9::q; ++i)
-        f(format("f.{}", i), st.f[i]);
-    f("rho", st.rho);
-    f("ux", st.ux);
-    f("uy", st.uy);
-    for (int c = 0; c < st.channels.count(); ++c)
-        f(format("pf.{}", c), st.pf[c]);
-    f("rho_prev", st.rho_prev);
-    f("rho_trim", st.rho_trim);
-    for (int c = 0; c < st.channels.count(); ++c)
-        f(format("px.{}", c), st.px[c]);
-    f("h", st.h);
-    f("grain", st.grain);
-    f("alum", st.alum);
-    f("pinning", st.pinning);
-    f("kappa", st.kappa);
-}
-
-template <typename StateT, typename F> void for_each_mask(StateT& st, F&& f)
-{
-    f("pinned", st.pinned);
-    f("deposited", st.deposited);
-}
-
 [[noreturn]] void invalid(const std::string& path, const std::string& why)
 {
     throw Error(ErrorKind::input_corrupt, path + ": not a valid checkpoint: " + why);
@@ -71,8 +41,8 @@ std::string state_hash(const sim::State& st)
                 h = (h ^ bytes[i]) * 1099511628211ull;
         }
     };
-    for_each_plane(st, [&](const std::string&, const sim::Plane& p) { mix(p); });
-    for_each_mask(st, [&](const std::string&, const sim::MaskPlane& p) { mix(p); });
+    sim::for_each_plane(st, [&](const std::string&, const sim::Plane& p) { mix(p); });
+    sim::for_each_mask(st, [&](const std::string&, const sim::MaskPlane& p) { mix(p); });
     const long long meta[] = {st.step, st.periodic ? 1 : 0, st.channels.pigments};
     for (long long m : meta)
         for (int b = 0; b < 8; ++b)
@@ -83,10 +53,10 @@ std::string state_hash(const sim::State& st)
 void write_checkpoint(const std::string& path, const sim::State& st, const CheckpointInfo& info)
 {
     std::vector<OutputChannel> channels;
-    for_each_plane(st, [&](const std::string& name, const sim::Plane& p) { channels.push_back({name, &p}); });
+    sim::for_each_plane(st, [&](const std::string& name, const sim::Plane& p) { channels.push_back({name, &p}); });
     std::vector<sim::Plane> masks;  // the masks as floats (exact: 0 or 1)
     masks.reserve(2);
-    for_each_mask(st, [&](const std::string& name, const sim::MaskPlane& m) {
+    sim::for_each_mask(st, [&](const std::string& name, const sim::MaskPlane& m) {
         sim::Plane& p = masks.emplace_back(m.width(), m.height(), sim::Plane::Uninitialized{});
         for (int y = 0; y < m.height(); ++y)
             for (int x = 0; x < m.width(); ++x)
@@ -142,8 +112,8 @@ std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path)
             for (int x = 0; x < spec.width; ++x)
                 plane.at(x, y) = Value(data[(size_t(y) * spec.width + x) * spec.nchannels + c]);
     };
-    for_each_plane(st, take);
-    for_each_mask(st, take);
+    sim::for_each_plane(st, take);
+    sim::for_each_mask(st, take);
     if (state_hash(st) != spec.get_string_attribute("inkplay:state_hash"))
         invalid(path, "its planes do not match the hash stored in it (damaged)");
     CheckpointInfo info;

@@ -1,6 +1,7 @@
 #include "sim/simulation.h"
 
 #include "common/error.h"
+#include "sim/fast/kernels.h"
 
 #include <cstdio>
 #include <string>
@@ -118,6 +119,7 @@ void Simulation::deposit(const Stamp& stamp)
     for (size_t t = 0; t < m_tiles.size(); ++t)
         m_water_now[t] |= m_books[t].water;
     m_pending_velocity = stamp.velocity;
+    m_fresh_deposit = true;
 }
 
 void Simulation::step()
@@ -128,17 +130,29 @@ void Simulation::step()
     for (int t : m_active)
         m_books[t] = {};
     const std::array<Plane, 2>* velocity = m_pending_velocity ? &*m_pending_velocity : nullptr;
-    for_tiles(m_active, [&](Tile tile, TileBooks& books) { seep(st, p, velocity, tile, books); });
+    const bool impose = velocity || p.initial_velocity[0] != 0.f || p.initial_velocity[1] != 0.f;
+    const bool fast = !m_reference;  // the fast kernels give the same bits (fast/kernels.h)
+    if (fast && !(impose && m_fresh_deposit))  // only the plain seep imposes a frame's velocity
+        for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::seep(st, p, tile, books); });
+    else
+        for_tiles(m_active, [&](Tile tile, TileBooks& books) { seep(st, p, velocity, tile, books); });
     m_pending_velocity.reset();
+    m_fresh_deposit = false;
     for_tiles(m_active, [&](Tile tile, TileBooks&) { blocking(st, p, tile); });
-    for_tiles(m_active, [&](Tile tile, TileBooks&) { collide(st, p, tile); });
+    if (fast)
+        for_tiles(m_active, [&](Tile tile, TileBooks&) { fast::collide(st, p, tile); });
+    else
+        for_tiles(m_active, [&](Tile tile, TileBooks&) { collide(st, p, tile); });
     for_tiles(m_active, [&](Tile tile, TileBooks& books) { stream(st, p, m_scratch, tile, books); });
     std::swap(st.f, m_scratch.f);
     for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, tile, books); });
     check_divergence();
     for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
     std::swap(st.pf, m_scratch.pf);
-    for_tiles(m_active, [&](Tile tile, TileBooks&) { fixture(st, p, tile); });
+    if (fast)
+        for_tiles(m_active, [&](Tile tile, TileBooks&) { fast::fixture(st, p, tile); });
+    else
+        for_tiles(m_active, [&](Tile tile, TileBooks&) { fixture(st, p, tile); });
     ++st.step;
 
     // The books, in tile order: deterministic sums whatever the threads did.

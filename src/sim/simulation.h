@@ -51,6 +51,9 @@ public:
     /// Tiles of tile_width x tile_height sites (the last row and column of tiles may be
     /// smaller); with skip_dry false every tile runs every step (the reference path).
     void set_tiling(int tile_width, int tile_height, bool skip_dry = true);
+    /// Runs the plain phases of phases.h instead of the fast kernels of
+    /// fast/kernels.h: the reference the tests compare the fast path with.
+    void set_reference_path(bool reference) { m_reference = reference; }
     int tile_count() const { return int(m_tiles.size()); }
     /// Tiles the last step ran.
     int active_tiles() const { return m_last_active; }
@@ -73,6 +76,8 @@ private:
     void check_divergence() const;
 
     State m_state;
+    bool m_reference = false;
+    bool m_fresh_deposit = false;  ///< deposited since the last step: sites may await a velocity
     InkParams m_params;
     Scratch m_scratch;
     std::optional<std::array<Plane, 2>> m_pending_velocity;

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace inkplay::sim {
@@ -53,5 +54,38 @@ struct State {
     /// buffers of Simulation add to; see Simulation::bytes_per_site()).
     static size_t bytes_per_site(Channels channels);
 };
+
+/// Every float plane of a state with its name ("s", "ps.0", "f.3" ...), in one fixed
+/// order: the checkpoint's channels, and what the tests compare.
+template <typename StateT, typename F> void for_each_plane(StateT& st, F&& f)
+{
+    const auto numbered = [](const char* name, int i) { return std::string(name) + "." + std::to_string(i); };
+    f(std::string("s"), st.s);
+    for (int c = 0; c < st.channels.count(); ++c)
+        f(numbered("ps", c), st.ps[c]);
+    for (int i = 0; i < d2q9::q; ++i)
+        f(numbered("f", i), st.f[i]);
+    f(std::string("rho"), st.rho);
+    f(std::string("ux"), st.ux);
+    f(std::string("uy"), st.uy);
+    for (int c = 0; c < st.channels.count(); ++c)
+        f(numbered("pf", c), st.pf[c]);
+    f(std::string("rho_prev"), st.rho_prev);
+    f(std::string("rho_trim"), st.rho_trim);
+    for (int c = 0; c < st.channels.count(); ++c)
+        f(numbered("px", c), st.px[c]);
+    f(std::string("h"), st.h);
+    f(std::string("grain"), st.grain);
+    f(std::string("alum"), st.alum);
+    f(std::string("pinning"), st.pinning);
+    f(std::string("kappa"), st.kappa);
+}
+
+/// The state's byte masks with their names.
+template <typename StateT, typename F> void for_each_mask(StateT& st, F&& f)
+{
+    f(std::string("pinned"), st.pinned);
+    f(std::string("deposited"), st.deposited);
+}
 
 }  // namespace inkplay::sim

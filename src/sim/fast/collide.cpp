@@ -1,0 +1,57 @@
+#include "sim/fast/kernels.h"
+#include "sim/math.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace inkplay::sim::fast {
+
+namespace {
+
+/// One row segment; the nine directions unrolled by the fold expressions (the sums
+/// keep sim::collide's order, i = 0 .. 8) so that the site loop has no inner loop.
+template <int... I>
+void collide_row(float* const* rows, const float* rho_row, int x0, int x1, float rho0, float alpha, float omega_dry,
+                 float omega_wet, std::integer_sequence<int, I...>)
+{
+    const float limit = kMaxLatticeSpeed;
+    float* const f[d2q9::q] = {rows[I]...};  // locals: the loop need not reload them
+#pragma GCC ivdep
+    for (int x = x0; x < x1; ++x) {
+        const float rho = rho_row[x];
+        const float fi[d2q9::q] = {f[I][x]...};
+        const float mx = (0.f + ... + (float(d2q9::ex[I]) * fi[I]));
+        const float my = (0.f + ... + (float(d2q9::ey[I]) * fi[I]));
+        float ux = mx / rho0, uy = my / rho0;
+        // clamp_speed, as a select: multiplying by exactly 1 changes no bit.
+        const float speed2 = ux * ux + uy * uy;
+        const float k = speed2 > limit * limit ? limit / std::sqrt(speed2) : 1.f;
+        ux *= k;
+        uy *= k;
+        // smoothstep(0, alpha, rho) for alpha > 0; alpha <= 0 is a step.
+        const float t = clampf((rho - 0.f) / (alpha - 0.f), 0.f, 1.f);
+        const float step = rho < 0.f ? 0.f : 1.f;
+        const float psi = alpha <= 0.f ? step : t * t * (3.f - 2.f * t);
+        const float rho0_psi = rho0 * psi;
+        const float omega = lerpf(omega_dry, omega_wet, psi);
+        const bool wet = rho > 0.f;
+        const float relaxed[d2q9::q] = {
+            ((1.f - omega) * fi[I] + omega * equilibrium(I, rho, rho0_psi, ux, uy))...};
+        ((f[I][x] = select(wet, relaxed[I], fi[I])), ...);
+    }
+}
+
+}  // namespace
+
+void collide(State& st, const InkParams& p, Tile tile)
+{
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        float* f[d2q9::q];
+        for (int i = 0; i < d2q9::q; ++i)
+            f[i] = st.f[i].row(y);
+        collide_row(f, st.rho.row(y), tile.x0, tile.x1, p.rho0, p.alpha, std::min(p.omega, 1.f), p.omega,
+                    std::make_integer_sequence<int, d2q9::q>());
+    }
+}
+
+}  // namespace inkplay::sim::fast

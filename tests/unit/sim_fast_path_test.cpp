@@ -1,0 +1,115 @@
+// The fast kernels (src/sim/fast/) against the plain phases they replace: every
+// plane of the state, bit for bit, over scenes that reach every branch.
+
+#include "sim_helpers.h"
+
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <functional>
+#include <string>
+
+using namespace inkplay;
+using namespace inkplay::test;
+
+namespace {
+
+/// The first plane (and site) where two states differ, or "".
+std::string first_difference(const sim::State& a, const sim::State& b)
+{
+    std::string where;
+    std::vector<const sim::Plane*> planes;
+    sim::for_each_plane(a, [&](const std::string&, const sim::Plane& p) { planes.push_back(&p); });
+    size_t k = 0;
+    sim::for_each_plane(b, [&](const std::string& name, const sim::Plane& q) {
+        const sim::Plane& p = *planes[k++];
+        for (int y = 0; y < p.height() && where.empty(); ++y)
+            for (int x = 0; x < p.width() && where.empty(); ++x)
+                if (std::memcmp(&p.row(y)[x], &q.row(y)[x], sizeof(float)) != 0)
+                    where = name + " at (" + std::to_string(x) + ", " + std::to_string(y) + ")";
+    });
+    std::vector<const sim::PlaneT<std::uint8_t>*> masks;
+    sim::for_each_mask(a, [&](const std::string&, const auto& m) { masks.push_back(&m); });
+    k = 0;
+    sim::for_each_mask(b, [&](const std::string& name, const auto& m) {
+        const auto& n = *masks[k++];
+        for (int y = 0; y < m.height() && where.empty(); ++y)
+            if (std::memcmp(m.row(y), n.row(y), m.width()) != 0)
+                where = name + " in row " + std::to_string(y);
+    });
+    return where;
+}
+
+using Scene = std::function<void(sim::Simulation&, int step)>;
+
+void check_scene(const sim::InkParams& params, int w, int h, int steps, const Scene& scene, bool periodic = false)
+{
+    sim::Simulation fast(w, h, params), plain(w, h, params);
+    plain.set_reference_path(true);
+    for (auto* s : {&fast, &plain}) {
+        s->mutable_state().periodic = periodic;
+        textured_paper(*s, 3);
+    }
+    for (int step = 0; step < steps; ++step) {
+        for (auto* s : {&fast, &plain}) {
+            scene(*s, step);
+            s->step();
+        }
+        const std::string diff = first_difference(fast.state(), plain.state());
+        INFO("step ", step + 1, ": ", diff);
+        REQUIRE(diff.empty());
+    }
+    CHECK(fast.total_water() > 0);  // the scene had water to compare
+}
+
+}  // namespace
+
+TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
+{
+    const sim::InkParams defaults = default_params();
+    SUBCASE("a disc spreading and drying, with a second stroke over it")
+    {
+        check_scene(defaults, 83, 59, 160, [](sim::Simulation& s, int step) {
+            if (step == 0)
+                s.deposit(disc_stamp(83, 59, 30, 28, 11, 2.5f));
+            if (step == 60)
+                s.deposit(disc_stamp(83, 59, 45, 30, 9, 1.5f, 0.3f, 0.8f));
+        });
+    }
+    SUBCASE("fast evaporation, over-relaxed, much glue: sites run dry and fix")
+    {
+        sim::InkParams p = defaults;
+        p.epsilon_s = 0.01f;
+        p.omega = 1.8f;
+        p.xi = 3.f;
+        p.eta = 0.f;
+        check_scene(p, 64, 48, 120, [](sim::Simulation& s, int step) {
+            if (step % 40 == 0)
+                s.deposit(disc_stamp(64, 48, 20.f + step / 4.f, 24, 8, 3.f, 0.5f, 1.f));
+        });
+    }
+    SUBCASE("no psi ramp and no glue ramp (the step branches of smoothstep)")
+    {
+        sim::InkParams p = defaults;
+        p.alpha = 0.f;
+        p.mu = 0.f;
+        p.xi = 0.f;
+        check_scene(p, 50, 40, 80, [](sim::Simulation& s, int step) {
+            if (step == 0)
+                s.deposit(disc_stamp(50, 40, 25, 20, 9, 2.f));
+        });
+    }
+    SUBCASE("an imposed velocity on a periodic canvas (the plain seep runs that step)")
+    {
+        sim::InkParams p = defaults;
+        p.initial_velocity[0] = 0.3f;
+        p.initial_velocity[1] = -0.2f;
+        check_scene(
+            p, 48, 40, 80,
+            [](sim::Simulation& s, int step) {
+                if (step == 0 || step == 30)
+                    s.deposit(disc_stamp(48, 40, 8, 34, 7, 2.5f));
+            },
+            true);
+    }
+}
