@@ -12,4 +12,9 @@ export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 UBSAN_OPTIONS=print_stacktra
 cd build-asan
 # Left out: the benchmark smoke test (times nothing useful here) and the memory
 # estimate test (ASan's shadow memory is not the program's).
-ctest --output-on-failure -j "$(nproc)" -E '^bench\.|^e2e\.test_memory$'
+plugins='^e2e\.test_(frei0r|python_module)$'
+ctest --output-on-failure -j "$(nproc)" -E "^bench\.|^e2e\.test_memory\$|$plugins"
+# The plugins load into hosts built without ASan (python3, ffmpeg, melt): the
+# sanitizer runtimes must come first in those processes. Their own leaks are not ours.
+LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libubsan.so)" \
+  ASAN_OPTIONS=abort_on_error=1:detect_leaks=0 ctest --output-on-failure -j "$(nproc)" -R "$plugins"

@@ -8,12 +8,11 @@ add_library(inkplay_sim STATIC
   sim/state.cpp sim/stamp.cpp sim/paper.cpp sim/simulation.cpp sim/render.cpp
   sim/deposit.cpp sim/seep.cpp sim/blocking.cpp sim/collide.cpp sim/stream.cpp
   sim/macroscopic.cpp sim/advect.cpp sim/fixture.cpp sim/traffic.cpp sim/parallel.cpp
-  sim/fast/collide.cpp sim/fast/seep.cpp sim/fast/fixture.cpp)
-# The fast kernels are written as selects. Two flags that change no value let the
-# compiler turn them into blends and vectorise: -fno-trapping-math (we never trap on
-# FP exceptions) and -fno-math-errno (sqrt is IEEE-exact either way; only errno differs).
-set_source_files_properties(sim/fast/collide.cpp sim/fast/seep.cpp sim/fast/fixture.cpp
-  PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
+  sim/fast/collide.cpp sim/fast/seep.cpp sim/fast/macroscopic.cpp sim/fast/fixture.cpp)
+# The kernels are written as selects. Two flags that change no value let the compiler
+# turn them into blends and vectorise: -fno-trapping-math (we never trap on FP
+# exceptions) and -fno-math-errno (sqrt is IEEE-exact either way; only errno differs).
+target_compile_options(inkplay_sim PRIVATE -fno-trapping-math -fno-math-errno)
 target_link_libraries(inkplay_sim PUBLIC inkplay_common TBB::tbb)
 # The ThreadSanitizer stage runs the scheduler on std::threads (sim/parallel.h).
 option(INKPLAY_STD_THREADS "run sim/ on std::threads instead of TBB (for ThreadSanitizer)" OFF)

@@ -145,7 +145,10 @@ void Simulation::step()
         for_tiles(m_active, [&](Tile tile, TileBooks&) { collide(st, p, tile); });
     for_tiles(m_active, [&](Tile tile, TileBooks& books) { stream(st, p, m_scratch, tile, books); });
     std::swap(st.f, m_scratch.f);
-    for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, tile, books); });
+    if (fast)
+        for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::macroscopic(st, p, tile, books); });
+    else
+        for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, tile, books); });
     check_divergence();
     for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
     std::swap(st.pf, m_scratch.pf);

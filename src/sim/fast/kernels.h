@@ -26,6 +26,8 @@ inline float select(bool c, float a, float b)
 void collide(State& st, const InkParams& p, Tile tile);
 /// = sim::seep when no velocity is imposed this step (else the plain seep runs).
 void seep(State& st, const InkParams& p, Tile tile, TileBooks& books);
+/// = sim::macroscopic (the books too: sums in site order).
+void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books);
 /// = sim::fixture.
 void fixture(State& st, const InkParams& p, Tile tile);
 

@@ -1,0 +1,94 @@
+#include "sim/fast/kernels.h"
+#include "sim/math.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace inkplay::sim::fast {
+
+namespace {
+
+constexpr int kBlock = 256;
+
+/// What one block of sites leaves for the scalar pass after it (in site order).
+struct BlockNotes {
+    float before[kBlock], after[kBlock];  ///< rho before and after evaporation
+    float speed[kBlock];                  ///< the raw lattice speed, for the guard
+    int bad[kBlock];                      ///< the guard failed here
+    int evaporates[kBlock];
+};
+
+template <int... I>
+void macroscopic_block(float* const* rows, float* rho_out, float* ux_out, float* uy_out, int x0, int n,
+                       const InkParams& p, BlockNotes& notes, int& water, std::integer_sequence<int, I...>)
+{
+    float* const f[d2q9::q] = {(rows[I] + x0)...};
+    const float rho0 = p.rho0, epsilon_s = p.epsilon_s, speed_scale = p.speed_scale;
+    const bool evaporation = epsilon_s > 0.f;
+    const float limit = kMaxLatticeSpeed;
+    int any = 0;
+#pragma GCC ivdep
+    for (int j = 0; j < n; ++j) {
+        const float fi[d2q9::q] = {f[I][j]...};
+        float rho = (0.f + ... + fi[I]);  // eq. 3 and 4, in sim::macroscopic's order
+        const float mx = (0.f + ... + (float(d2q9::ex[I]) * fi[I]));
+        const float my = (0.f + ... + (float(d2q9::ey[I]) * fi[I]));
+        float ux = mx / rho0, uy = my / rho0;
+        const float speed = std::sqrt(ux * ux + uy * uy);
+        notes.speed[j] = speed;
+        notes.bad[j] = !(rho >= kNegativeDensityTolerance && speed <= kDivergedLatticeSpeed);
+        // Surface evaporation, never below zero; every f_i shrinks alike.
+        const bool evaporates = evaporation && rho > 0.f;
+        const float after = std::max(rho - epsilon_s, 0.f);
+        const float keep = after / rho;
+        const float out[d2q9::q] = {select(evaporates, fi[I] * keep, fi[I])...};
+        ((f[I][j] = out[I]), ...);
+        notes.before[j] = rho;
+        notes.after[j] = after;
+        notes.evaporates[j] = evaporates;
+        rho = select(evaporates, after, rho);
+        const bool stopped = evaporates && after == 0.f;
+        ux = select(stopped, 0.f, ux);
+        uy = select(stopped, 0.f, uy);
+        // clamp_speed, as a select (x 1 changes no bit)
+        const float speed2 = ux * ux + uy * uy;
+        const float k = speed2 > limit * limit ? limit / std::sqrt(speed2) : 1.f;
+        ux *= k;
+        uy *= k;
+        rho_out[x0 + j] = rho;
+        ux_out[x0 + j] = speed_scale * ux;
+        uy_out[x0 + j] = speed_scale * uy;
+        any |= (0 | ... | int(out[I] != 0.f));  // even a stray f keeps the tile awake
+    }
+    water |= any;
+}
+
+}  // namespace
+
+void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books)
+{
+    BlockNotes notes;
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        float* f[d2q9::q];
+        for (int i = 0; i < d2q9::q; ++i)
+            f[i] = st.f[i].row(y);
+        double evaporated = 0.0;
+        int water = 0;
+        for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
+            const int n = std::min(kBlock, tile.x1 - b0);
+            macroscopic_block(f, st.rho.row(y), st.ux.row(y), st.uy.row(y), b0, n, p, notes, water,
+                              std::make_integer_sequence<int, d2q9::q>());
+            for (int j = 0; j < n; ++j) {  // in site order: the guard's first site, the books' sum
+                if (!books.divergence.found && notes.bad[j])
+                    books.divergence = {true, b0 + j, y, notes.before[j], notes.speed[j]};
+                if (notes.evaporates[j])
+                    evaporated += double(notes.before[j]) - double(notes.after[j]);
+            }
+        }
+        books.surface += evaporated;
+        books.water |= water != 0;
+    }
+}
+
+}  // namespace inkplay::sim::fast
