@@ -57,14 +57,19 @@ def run_ffmpeg(folder, prefix, pattern):
     return frames(folder, prefix)
 
 
-def test_ffmpeg_runs_the_filter_on_a_clip(tmp):
+def run_twice(host, tmp):
+    """The clip through `host` twice: ink where it belongs, and the same frames both times."""
     pattern = clip(tmp)
-    one = run_ffmpeg(tmp, "a", pattern)
+    one, two = host(tmp, "a", pattern), host(tmp, "b", pattern)
     check_ink(one)
-    assert np.all(one[-1][:, 40:, :3] == 1)  # bare white paper (MLT zeroes transparent colour)
-    two = run_ffmpeg(tmp, "b", pattern)
     for x, y in zip(one, two):
         assert np.array_equal(x, y)
+    return one
+
+
+def test_ffmpeg_runs_the_filter_on_a_clip(tmp):
+    one = run_twice(run_ffmpeg, tmp)
+    assert np.all(one[-1][:, 40:, :3] == 1)  # bare white paper (MLT zeroes transparent colour)
 
 
 def run_melt(folder, prefix, pattern, extra=()):
@@ -85,12 +90,7 @@ def run_melt(folder, prefix, pattern, extra=()):
 
 
 def test_melt_runs_the_filter_on_a_clip(tmp):
-    pattern = clip(tmp)
-    one = run_melt(tmp, "m", pattern)
-    check_ink(one)
-    two = run_melt(tmp, "n", pattern)
-    for x, y in zip(one, two):
-        assert np.array_equal(x, y)
+    run_twice(run_melt, tmp)
 
 
 def test_a_config_file_reaches_every_parameter(tmp):

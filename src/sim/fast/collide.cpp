@@ -43,6 +43,7 @@ void collide_row(float* const* rows, const float* rho_row, int x0, int x1, float
 
 }  // namespace
 
+INKPLAY_VECTOR_CLONES
 void collide(State& st, const InkParams& p, Tile tile)
 {
     for (int y = tile.y0; y < tile.y1; ++y) {

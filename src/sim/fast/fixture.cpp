@@ -5,6 +5,7 @@
 
 namespace inkplay::sim::fast {
 
+INKPLAY_VECTOR_CLONES
 void fixture(State& st, const InkParams& p, Tile tile)
 {
     const int nc = st.channels.count();

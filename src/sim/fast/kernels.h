@@ -11,6 +11,16 @@
 #include <bit>
 #include <cstdint>
 
+/// The kernels are compiled for AVX-512 and AVX2 too, the best picked at load time
+/// (GCC/clang function multi-versioning). The same IEEE operations in the same order
+/// at any vector width, and no FMA contraction (-ffp-contract=off): the same bits on
+/// every machine, as the tests check.
+#if defined(__x86_64__) && !defined(INKPLAY_NO_CLONES)
+#define INKPLAY_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define INKPLAY_VECTOR_CLONES
+#endif
+
 namespace inkplay::sim::fast {
 
 /// `c ? a : b` as bit operations: always both computed, no branch the vectoriser

@@ -66,6 +66,7 @@ void macroscopic_block(float* const* rows, float* rho_out, float* ux_out, float*
 
 }  // namespace
 
+INKPLAY_VECTOR_CLONES
 void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books)
 {
     BlockNotes notes;

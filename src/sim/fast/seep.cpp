@@ -5,6 +5,7 @@
 
 namespace inkplay::sim::fast {
 
+INKPLAY_VECTOR_CLONES
 void seep(State& st, const InkParams& p, Tile tile, TileBooks& books)
 {
     const int nc = st.channels.count();
