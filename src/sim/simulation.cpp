@@ -150,7 +150,10 @@ void Simulation::step()
     else
         for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, tile, books); });
     check_divergence();
-    for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
+    if (fast)
+        for_tiles(m_active, [&](Tile tile, TileBooks&) { fast::advect(st, p, m_scratch, tile); });
+    else
+        for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
     std::swap(st.pf, m_scratch.pf);
     if (fast)
         for_tiles(m_active, [&](Tile tile, TileBooks&) { fast::fixture(st, p, tile); });

@@ -99,6 +99,17 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
                 s.deposit(disc_stamp(50, 40, 25, 20, 9, 2.f));
         });
     }
+    SUBCASE("fast flow against the closed canvas edge: back traces leave the canvas")
+    {
+        sim::InkParams p = defaults;
+        p.initial_velocity[0] = -0.4f;
+        p.initial_velocity[1] = 0.3f;
+        p.pf_back_distribution = 6.f;
+        check_scene(p, 48, 40, 80, [](sim::Simulation& s, int step) {
+            if (step == 0 || step == 30)
+                s.deposit(disc_stamp(48, 40, 6, 34, 7, 3.f));
+        });
+    }
     SUBCASE("an imposed velocity on a periodic canvas (the plain seep runs that step)")
     {
         sim::InkParams p = defaults;

@@ -38,6 +38,8 @@ void collide(State& st, const InkParams& p, Tile tile);
 void seep(State& st, const InkParams& p, Tile tile, TileBooks& books);
 /// = sim::macroscopic (the books too: sums in site order).
 void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books);
+/// = sim::advect (the plain phase on a periodic canvas).
+void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
 /// = sim::fixture.
 void fixture(State& st, const InkParams& p, Tile tile);
 
