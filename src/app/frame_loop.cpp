@@ -1,5 +1,6 @@
 #include "app/frame_loop.h"
 
+#include "app/frame_read_ahead.h"
 #include "app/frame_sink.h"
 #include "app/frame_source.h"
 #include "app/frame_writer_thread.h"
@@ -173,6 +174,7 @@ void run_job(const Job& job, Reporter& reporter)
         sink,
         [&](const std::string& name, int number) { reporter.progress(++done, total, fs::filename(name), number); },
         [&](int number, const std::string& why) { reporter.frame_failed(number, why); });
+    FrameReadAhead read_ahead(source, width, height);
     for (size_t index = start; index < schedule.size(); ++index) {
         const io::ScheduledFrame& frame = schedule[index];
         const int first_step = index == start ? start_steps : 0;  // resumed inside this frame
@@ -183,7 +185,7 @@ void run_job(const Job& job, Reporter& reporter)
             std::optional<sim::FramePixels> pixels;
             if (first_step == 0 && frame.input) {  // (a resumed frame was deposited before)
                 try {
-                    pixels = &frame == first ? std::move(first_pixels) : source.read(*frame.input, width, height);
+                    pixels = &frame == first ? std::move(first_pixels) : read_ahead.take(*frame.input);
                 } catch (const Error& e) {
                     const bool bad_file = e.kind() == ErrorKind::input_corrupt || e.kind() == ErrorKind::input_missing;
                     if (!job.skip_bad_frames || !bad_file)
@@ -193,10 +195,13 @@ void run_job(const Job& job, Reporter& reporter)
             }
             if (pixels) {
                 simulation.deposit(source.stamp(*pixels));
+                pixels.reset();  // the next frame's read takes its place (one frame in, as estimated)
                 reporter.detail(format("step {}: deposit {}", frame.number, fs::filename(*frame.input)));
             } else if (first_step == 0) {
                 reporter.detail(format("step {}: no input", frame.number));
             }
+            if (index + 1 < schedule.size() && schedule[index + 1].input)  // read while this frame simulates
+                read_ahead.prefetch(*schedule[index + 1].input);
             for (int s = first_step; s < frame.steps; ++s) {
                 if (auto key = keyboard.poll_digit())
                     show_map = *key;

@@ -1,0 +1,35 @@
+#include "app/frame_read_ahead.h"
+
+namespace inkplay::app {
+
+FrameReadAhead::FrameReadAhead(const FrameSource& source, int width, int height)
+    : m_source(source), m_width(width), m_height(height)
+{
+}
+
+FrameReadAhead::~FrameReadAhead()
+{
+    if (m_pending.valid())
+        m_pending.wait();
+}
+
+void FrameReadAhead::prefetch(const std::string& path)
+{
+    if (m_pending.valid() && m_path == path)
+        return;
+    if (m_pending.valid())
+        m_pending.wait();  // a prefetch nobody took (the schedule moved on): let it finish
+    m_path = path;
+    m_pending = std::async(std::launch::async, [this, path] { return m_source.read(path, m_width, m_height); });
+}
+
+sim::FramePixels FrameReadAhead::take(const std::string& path)
+{
+    if (m_pending.valid() && m_path == path) {
+        m_path.clear();
+        return m_pending.get();
+    }
+    return m_source.read(path, m_width, m_height);
+}
+
+}  // namespace inkplay::app
