@@ -54,8 +54,11 @@ std::vector<std::string> assignments(const py::kwargs& kwargs)
         if (py::isinstance<py::bool_>(value)) {
             text = value.cast<bool>() ? "true" : "false";
         } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
-            for (const auto& v : value)
-                text += (text.empty() ? "" : ",") + py::str(v).cast<std::string>();
+            for (const auto& v : value) {
+                if (!text.empty())
+                    text += ',';
+                text += py::str(v).cast<std::string>();
+            }
         } else {
             text = py::str(value).cast<std::string>();
         }

@@ -131,34 +131,16 @@ void Simulation::step()
         m_books[t] = {};
     const std::array<Plane, 2>* velocity = m_pending_velocity ? &*m_pending_velocity : nullptr;
     const bool impose = velocity || p.initial_velocity[0] != 0.f || p.initial_velocity[1] != 0.f;
-    const bool fast = !m_reference;  // the fast kernels give the same bits (fast/kernels.h)
-    if (fast && !(impose && m_fresh_deposit))  // only the plain seep imposes a frame's velocity
-        for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::seep(st, p, tile, books); });
-    else
+    if (m_reference || (impose && m_fresh_deposit))  // only the plain seep imposes a frame's velocity
         for_tiles(m_active, [&](Tile tile, TileBooks& books) { seep(st, p, velocity, tile, books); });
+    else
+        for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::seep(st, p, tile, books); });
     m_pending_velocity.reset();
     m_fresh_deposit = false;
-    for_tiles(m_active, [&](Tile tile, TileBooks&) { blocking(st, p, tile); });
-    if (fast)
-        for_tiles(m_active, [&](Tile tile, TileBooks&) { fast::collide(st, p, tile); });
+    if (m_reference)
+        reference_phases();
     else
-        for_tiles(m_active, [&](Tile tile, TileBooks&) { collide(st, p, tile); });
-    for_tiles(m_active, [&](Tile tile, TileBooks& books) { stream(st, p, m_scratch, tile, books); });
-    std::swap(st.f, m_scratch.f);
-    if (fast)
-        for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::macroscopic(st, p, tile, books); });
-    else
-        for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, tile, books); });
-    check_divergence();
-    if (fast)
-        for_tiles(m_active, [&](Tile tile, TileBooks&) { fast::advect(st, p, m_scratch, tile); });
-    else
-        for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
-    std::swap(st.pf, m_scratch.pf);
-    if (fast)
-        for_tiles(m_active, [&](Tile tile, TileBooks&) { fast::fixture(st, p, tile); });
-    else
-        for_tiles(m_active, [&](Tile tile, TileBooks&) { fixture(st, p, tile); });
+        fused_phases();
     ++st.step;
 
     // The books, in tile order: deterministic sums whatever the threads did.
@@ -171,6 +153,48 @@ void Simulation::step()
         m_water_now[t] = m_books[t].water;
     }
     m_last_active = int(m_active.size());
+}
+
+void Simulation::reference_phases()
+{
+    State& st = m_state;
+    const InkParams& p = m_params;
+    for_tiles(m_active, [&](Tile tile, TileBooks&) { blocking(st, p, tile); });
+    for_tiles(m_active, [&](Tile tile, TileBooks&) { collide(st, p, tile); });
+    for_tiles(m_active, [&](Tile tile, TileBooks& books) { stream(st, p, m_scratch, tile, books); });
+    std::swap(st.f, m_scratch.f);
+    for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, tile, books); });
+    check_divergence();
+    for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
+    std::swap(st.pf, m_scratch.pf);
+    for_tiles(m_active, [&](Tile tile, TileBooks&) { fixture(st, p, tile); });
+}
+
+void Simulation::fused_phases()
+{
+    // The same phases, fast kernels, three passes instead of six: a pass runs one
+    // phase after another on a tile while its planes are in cache. That is safe where
+    // no phase of the pair reads, on a neighbouring tile, a plane the other writes:
+    // collide writes only its own f, which blocking never reads; macroscopic only
+    // its own streamed f, rho and u, which streaming never reads; fixture only its own
+    // advected pf, px, h and rho_trim, which advection never reads. Same bits.
+    State& st = m_state;
+    const InkParams& p = m_params;
+    for_tiles(m_active, [&](Tile tile, TileBooks&) {
+        blocking(st, p, tile);
+        fast::collide(st, p, tile);
+    });
+    for_tiles(m_active, [&](Tile tile, TileBooks& books) {
+        stream(st, p, m_scratch, tile, books);
+        fast::macroscopic(st, m_scratch.f, p, tile, books);
+    });
+    std::swap(st.f, m_scratch.f);
+    check_divergence();
+    for_tiles(m_active, [&](Tile tile, TileBooks&) {
+        fast::advect(st, p, m_scratch, tile);
+        fast::fixture(st, m_scratch.pf, p, tile);
+    });
+    std::swap(st.pf, m_scratch.pf);
 }
 
 void Simulation::check_divergence() const

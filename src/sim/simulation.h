@@ -74,6 +74,8 @@ private:
     void plan_step();
     void scan_for_water();
     void check_divergence() const;
+    void reference_phases();  ///< blocking .. fixture, the plain phases, one pass each
+    void fused_phases();      ///< the same with the fast kernels, fused in three passes
 
     State m_state;
     bool m_reference = false;

@@ -6,7 +6,7 @@
 namespace inkplay::sim::fast {
 
 INKPLAY_VECTOR_CLONES
-void fixture(State& st, const InkParams& p, Tile tile)
+void fixture(State& st, std::vector<Plane>& flow, const InkParams& p, Tile tile)
 {
     const int nc = st.channels.count();
     const int glue = st.channels.glue(), alpha = st.channels.alpha();
@@ -17,7 +17,7 @@ void fixture(State& st, const InkParams& p, Tile tile)
     for (int y = tile.y0; y < tile.y1; ++y) {
         const float* rho = st.rho.row(y);
         const float* rho_prev = st.rho_prev.row(y);
-        const float* g = st.pf[glue].row(y);
+        const float* g = flow[glue].row(y);
         float* h = st.h.row(y);
         float* trim = st.rho_trim.row(y);
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
@@ -38,7 +38,7 @@ void fixture(State& st, const InkParams& p, Tile tile)
                 fixed[j] = 0.f;
             }
             for (int c = 0; c < nc; ++c) {
-                float* pf = st.pf[c].row(y) + b0;
+                float* pf = flow[c].row(y) + b0;
                 float* px = st.px[c].row(y) + b0;
                 const bool counts = c != alpha;  // h counts matter (pigment, glue), not coverage
 #pragma GCC ivdep

@@ -36,11 +36,13 @@ inline float select(bool c, float a, float b)
 void collide(State& st, const InkParams& p, Tile tile);
 /// = sim::seep when no velocity is imposed this step (else the plain seep runs).
 void seep(State& st, const InkParams& p, Tile tile, TileBooks& books);
-/// = sim::macroscopic (the books too: sums in site order).
-void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books);
+/// = sim::macroscopic (the books too: sums in site order), on the distributions `f`
+/// (the streamed lattice, before it is swapped into the state).
+void macroscopic(State& st, std::array<Plane, d2q9::q>& f, const InkParams& p, Tile tile, TileBooks& books);
 /// = sim::advect (the plain phase on a periodic canvas).
 void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
-/// = sim::fixture.
-void fixture(State& st, const InkParams& p, Tile tile);
+/// = sim::fixture, on the flow pigment `pf` (the advected one, before it is swapped
+/// into the state).
+void fixture(State& st, std::vector<Plane>& pf, const InkParams& p, Tile tile);
 
 }  // namespace inkplay::sim::fast

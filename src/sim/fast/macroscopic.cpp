@@ -67,13 +67,13 @@ void macroscopic_block(float* const* rows, float* rho_out, float* ux_out, float*
 }  // namespace
 
 INKPLAY_VECTOR_CLONES
-void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books)
+void macroscopic(State& st, std::array<Plane, d2q9::q>& lattice, const InkParams& p, Tile tile, TileBooks& books)
 {
     BlockNotes notes;
     for (int y = tile.y0; y < tile.y1; ++y) {
         float* f[d2q9::q];
         for (int i = 0; i < d2q9::q; ++i)
-            f[i] = st.f[i].row(y);
+            f[i] = lattice[i].row(y);
         double evaporated = 0.0;
         int water = 0;
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
