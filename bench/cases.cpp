@@ -98,7 +98,7 @@ Result full_case(int w, int h, int threads, bool quick)
 {
     sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
     const double t = time_per_step([&] { sim.step(); }, quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
-    return make("full", w, h, threads, t, sim::bytes_per_site_step());
+    return make("full", w, h, threads, t, sim::bytes_per_site_step({}, !g_reference));
 }
 
 Result stroke_case(int w, int h, int threads, bool quick)
@@ -110,7 +110,7 @@ Result stroke_case(int w, int h, int threads, bool quick)
         return dx * dx + dy * dy <= 1.0;
     });
     const double t = time_per_step([&] { sim.step(); }, quick ? 3 : 5, quick ? 2 : 6);
-    Result r = make("stroke10", w, h, threads, t, sim::bytes_per_site_step());
+    Result r = make("stroke10", w, h, threads, t, sim::bytes_per_site_step({}, !g_reference));
     r.note = OIIO::Strutil::fmt::format("  ({:.1f} % wet)", 100.0 * a * b * M_PI / (double(w) * h));
     return r;
 }
@@ -143,7 +143,7 @@ Result lbm_case(int w, int h, int threads, bool quick)
         rows([&](sim::Tile t, sim::TileBooks& b) { sim::macroscopic(st, p, t, b); });
     }, quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
     double bytes = 0;
-    for (const auto& phase : sim::step_traffic())
+    for (const auto& phase : sim::step_traffic({}, false))  // the plain passes, one per phase
         if (phase.phase == "collide" || phase.phase == "stream" || phase.phase == "macroscopic")
             bytes += phase.total();
     return make("lbm", w, h, threads, t, bytes);

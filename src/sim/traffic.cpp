@@ -4,13 +4,26 @@
 
 namespace inkplay::sim {
 
-std::vector<PhaseTraffic> step_traffic(Channels ch)
+std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused)
 {
     const double f = sizeof(float), q = d2q9::q, nc = ch.count(), mask = 1;
     // {phase, read, written in place, written to a fresh buffer}
     auto phase = [](std::string name, double read, double in_place, double fresh) {
         return PhaseTraffic{std::move(name), read, in_place + fresh, fresh};
     };
+    if (fused)
+        return {
+            phase("seep", 2 * f + mask, f, f),
+            // blocking's rho, G, A, P, h, glue and collide's f (rho once); kappa, pinned
+            // fresh, f in place
+            phase("blocking+collide", 6 * f + q * f, q * f, f + mask),
+            // kappa, pinned, f (+ neighbour rows); the streamed lattice fresh, rescaled in
+            // cache; rho, ux, uy fresh
+            phase("stream+macroscopic", f + mask + q * f, 0, q * f + 3 * f),
+            // advection's rho, rho_prev, ux, uy, pf; fixture's px, h, rho_trim (the rest
+            // in cache); the advected pf fresh, px, h, rho_trim in place
+            phase("advect+fixture", 4 * f + nc * f + nc * f + 2 * f, nc * f + 2 * f, nc * f),
+        };
     return {
         // s, rho, deposited mask; rho in place, rho_prev fresh (s, f, pf only where water seeps)
         phase("seep", 2 * f + mask, f, f),
@@ -29,10 +42,10 @@ std::vector<PhaseTraffic> step_traffic(Channels ch)
     };
 }
 
-double bytes_per_site_step(Channels ch)
+double bytes_per_site_step(Channels ch, bool fused)
 {
     double total = 0;
-    for (const auto& p : step_traffic(ch))
+    for (const auto& p : step_traffic(ch, fused))
         total += p.total();
     return total;
 }

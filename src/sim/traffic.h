@@ -19,9 +19,11 @@ struct PhaseTraffic {
     double total() const { return read + written + allocated; }
 };
 
-/// The phases of Simulation::step() on a fully wet canvas with evaporation.
-std::vector<PhaseTraffic> step_traffic(Channels channels = {});
+/// The passes of Simulation::step() on a fully wet canvas with evaporation: `fused`,
+/// the fast path's four (a fused pair reads what the first phase left in cache
+/// for free), else the plain path's seven, one per phase.
+std::vector<PhaseTraffic> step_traffic(Channels channels = {}, bool fused = true);
 /// Their sum: bytes per site per step.
-double bytes_per_site_step(Channels channels = {});
+double bytes_per_site_step(Channels channels = {}, bool fused = true);
 
 }  // namespace inkplay::sim
