@@ -132,19 +132,26 @@ Result lbm_case(int w, int h, int threads, bool quick)
         });
     };
     const double t = time_per_step([&] {
-        rows([&](sim::Tile t, sim::TileBooks&) {
-            if (g_reference)
-                sim::collide(st, p, t);
-            else
-                sim::fast::collide(st, p, t);
-        });
-        rows([&](sim::Tile t, sim::TileBooks& b) { sim::stream(st, p, scratch, t, b); });
-        std::swap(st.f, scratch.f);
-        rows([&](sim::Tile t, sim::TileBooks& b) { sim::macroscopic(st, p, t, b); });
+        if (g_reference) {  // the plain phases, one pass each
+            rows([&](sim::Tile t, sim::TileBooks&) { sim::collide(st, p, t); });
+            rows([&](sim::Tile t, sim::TileBooks& b) { sim::stream(st, p, scratch, t, b); });
+            std::swap(st.f, scratch.f);
+            rows([&](sim::Tile t, sim::TileBooks& b) { sim::macroscopic(st, p, t, b); });
+        } else {  // as the fast path runs them: macroscopic fused into streaming
+            rows([&](sim::Tile t, sim::TileBooks&) { sim::fast::collide(st, p, t); });
+            rows([&](sim::Tile t, sim::TileBooks& b) {
+                sim::stream(st, p, scratch, t, b);
+                sim::fast::macroscopic(st, scratch.f, p, t, b);
+            });
+            std::swap(st.f, scratch.f);
+        }
     }, quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
     double bytes = 0;
-    for (const auto& phase : sim::step_traffic({}, false))  // the plain passes, one per phase
-        if (phase.phase == "collide" || phase.phase == "stream" || phase.phase == "macroscopic")
+    for (const auto& phase : sim::step_traffic({}, false))
+        if (phase.phase == "collide" || (g_reference && (phase.phase == "stream" || phase.phase == "macroscopic")))
+            bytes += phase.total();
+    for (const auto& phase : sim::step_traffic({}, true))
+        if (!g_reference && phase.phase == "stream+macroscopic")
             bytes += phase.total();
     return make("lbm", w, h, threads, t, bytes);
 }

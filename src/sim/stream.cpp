@@ -20,6 +20,20 @@ inline float pull(float kappa_here, float kappa_there, float pinned_link, float 
     return (bounced - loss) + (1.f - kbar) * f_from;
 }
 
+/// The row's losses in a fixed order (four interleaved partial sums, then added
+/// left to right): deterministic, and four additions in flight instead of one.
+inline double row_sum(const float* v, int n)
+{
+    double part[4] = {0, 0, 0, 0};
+    int x = 0;
+    for (; x + 4 <= n; x += 4)
+        for (int k = 0; k < 4; ++k)
+            part[k] += double(v[x + k]);
+    for (; x < n; ++x)
+        part[x & 3] += double(v[x]);
+    return ((part[0] + part[1]) + part[2]) + part[3];
+}
+
 }  // namespace
 
 void stream(const State& st, const InkParams& p, Scratch& scratch, Tile tile, TileBooks& books)
@@ -87,8 +101,8 @@ void stream(const State& st, const InkParams& p, Scratch& scratch, Tile tile, Ti
                     loss[x] = 0.f;
                 }
             }
-            for (int x = tile.x0; x < tile.x1; ++x)  // in site order: the books are deterministic
-                books.boundary += loss[x];
+            if (epsilon_b > 0.f)  // (else every loss is zero)
+                books.boundary += row_sum(loss + tile.x0, tile.x1 - tile.x0);
         }
     }
 }
