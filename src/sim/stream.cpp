@@ -40,12 +40,17 @@ void stream(const State& st, const InkParams& p, Scratch& scratch, Tile tile, Ti
 {
     const int width = st.width(), height = st.height();
     const float epsilon_b = p.epsilon_b;  // a local: the compiler cannot prove p is not written
-    std::vector<float> loss_buffer(width);
+    // Per-thread buffers, kept between calls: no allocation or zeroing per tile (every
+    // entry a tile reads, it has written first).
+    thread_local std::vector<float> loss_buffer, pinned_buffer;
+    if (loss_buffer.size() < size_t(width))
+        loss_buffer.resize(width);
     float* loss = loss_buffer.data();
     // The pinned masks of rows y-1, y, y+1 as 0/1 floats over the tile and one site
     // either side: a byte-to-float conversion in the pull loop would keep it scalar.
     const int span = tile.x1 - tile.x0 + 2;
-    std::vector<float> pinned_buffer(3 * size_t(span));
+    if (pinned_buffer.size() < 3 * size_t(span))
+        pinned_buffer.resize(3 * size_t(span));
     auto pinned_row = [&](int row) -> const float* {  // indexed by x, for x0-1 <= x <= x1
         return pinned_buffer.data() + size_t(row - (tile.y0 - 1)) % 3 * span - (tile.x0 - 1);
     };

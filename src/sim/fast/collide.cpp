@@ -11,7 +11,7 @@ namespace {
 /// One row segment; the nine directions unrolled by the fold expressions (the sums
 /// keep sim::collide's order, i = 0 .. 8) so that the site loop has no inner loop.
 template <int... I>
-void collide_row(float* const* rows, const float* rho_row, int x0, int x1, float rho0, float alpha, float omega_dry,
+[[gnu::always_inline]] inline void collide_row(float* const* rows, const float* rho_row, int x0, int x1, float rho0, float alpha, float omega_dry,
                  float omega_wet, std::integer_sequence<int, I...>)
 {
     const float limit = kMaxLatticeSpeed;

@@ -12,7 +12,8 @@
 #include <cstdint>
 
 /// The kernels are compiled for AVX-512 and AVX2 too, the best picked at load time
-/// (GCC/clang function multi-versioning). The same IEEE operations in the same order
+/// (GCC/clang function multi-versioning; their helpers are always_inline so that they
+/// are compiled into every version). The same IEEE operations in the same order
 /// at any vector width, and no FMA contraction (-ffp-contract=off): the same bits on
 /// every machine, as the tests check.
 #if defined(__x86_64__) && !defined(INKPLAY_NO_CLONES)

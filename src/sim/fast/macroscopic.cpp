@@ -20,7 +20,7 @@ struct BlockNotes {
 };
 
 template <int... I>
-void macroscopic_block(float* const* rows, float* rho_out, float* ux_out, float* uy_out, int x0, int n,
+[[gnu::always_inline]] inline void macroscopic_block(float* const* rows, float* rho_out, float* ux_out, float* uy_out, int x0, int n,
                        const InkParams& p, BlockNotes& notes, int& water, std::integer_sequence<int, I...>)
 {
     float* const f[d2q9::q] = {(rows[I] + x0)...};
