@@ -1,5 +1,6 @@
 #include "sim/math.h"
 #include "sim/phases.h"
+#include "sim/vector_clones.h"
 
 #include <vector>
 
@@ -11,7 +12,7 @@ namespace {
 /// [0, 1] so that both weights stay non-negative; water bounced by a pinning site
 /// loses epsilon_b (MoXi's boundary evaporation, which darkens the stain's edge).
 /// `loss` receives what evaporated.
-inline float pull(float kappa_here, float kappa_there, float pinned_link, float f_back, float f_from,
+[[gnu::always_inline]] inline float pull(float kappa_here, float kappa_there, float pinned_link, float f_back, float f_from,
                   float epsilon_b, float& loss)
 {
     const float kbar = clampf(0.5f * (kappa_here + kappa_there), 0.f, 1.f);
@@ -22,7 +23,7 @@ inline float pull(float kappa_here, float kappa_there, float pinned_link, float 
 
 /// The row's losses in a fixed order (four interleaved partial sums, then added
 /// left to right): deterministic, and four additions in flight instead of one.
-inline double row_sum(const float* v, int n)
+[[gnu::always_inline]] inline double row_sum(const float* v, int n)
 {
     double part[4] = {0, 0, 0, 0};
     int x = 0;
@@ -36,6 +37,7 @@ inline double row_sum(const float* v, int n)
 
 }  // namespace
 
+INKPLAY_VECTOR_CLONES
 void stream(const State& st, const InkParams& p, Scratch& scratch, Tile tile, TileBooks& books)
 {
     const int width = st.width(), height = st.height();
@@ -93,9 +95,8 @@ void stream(const State& st, const InkParams& p, Scratch& scratch, Tile tile, Ti
                     out[x] = pull(kappa[x], kappa_s[x], link, fk[x], fi_s[x], epsilon_b, loss[x]);
                 }
             }
-            for (int x = tile.x0; x < tile.x1; ++x) {
-                if (x >= x0 && x < x1)
-                    continue;
+            // The sites the fast loop left: the tile's ends (or all of it).
+            auto edge = [&](int x) {
                 int sx, sy2;
                 if (neighbour(st, x, y, -d2q9::ex[i], -d2q9::ey[i], sx, sy2)) {
                     const float pinned_link = float(pinned[x] | st.pinned.row(sy2)[sx]);
@@ -105,7 +106,12 @@ void stream(const State& st, const InkParams& p, Scratch& scratch, Tile tile, Ti
                     out[x] = fk[x];  // a wall: everything bounces, nothing evaporates
                     loss[x] = 0.f;
                 }
-            }
+            };
+            const int fast_begin = x0 < x1 ? x0 : tile.x1, fast_end = x0 < x1 ? x1 : tile.x1;
+            for (int x = tile.x0; x < fast_begin; ++x)
+                edge(x);
+            for (int x = fast_end; x < tile.x1; ++x)
+                edge(x);
             if (epsilon_b > 0.f)  // (else every loss is zero)
                 books.boundary += row_sum(loss + tile.x0, tile.x1 - tile.x0);
         }

@@ -7,27 +7,17 @@
 /// (set_reference_path), and tests/unit/sim_fast_path_test.cpp compares every plane.
 
 #include "sim/phases.h"
+#include "sim/vector_clones.h"
 
 #include <bit>
 #include <cstdint>
-
-/// The kernels are compiled for AVX-512 and AVX2 too, the best picked at load time
-/// (GCC/clang function multi-versioning; their helpers are always_inline so that they
-/// are compiled into every version). The same IEEE operations in the same order
-/// at any vector width, and no FMA contraction (-ffp-contract=off): the same bits on
-/// every machine, as the tests check.
-#if defined(__x86_64__) && !defined(INKPLAY_NO_CLONES)
-#define INKPLAY_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define INKPLAY_VECTOR_CLONES
-#endif
 
 namespace inkplay::sim::fast {
 
 /// `c ? a : b` as bit operations: always both computed, no branch the vectoriser
 /// would have to if-convert (it will not turn a store it thinks conditional into an
 /// unconditional one). Exactly the bits of a or of b.
-inline float select(bool c, float a, float b)
+[[gnu::always_inline]] inline float select(bool c, float a, float b)
 {
     const std::uint32_t m = 0u - std::uint32_t(c);
     return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & m) | (std::bit_cast<std::uint32_t>(b) & ~m));
