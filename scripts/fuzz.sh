@@ -19,6 +19,7 @@ mkdir -p "$seeds/config" "$seeds/frames"
 cp sequences/demo/config.txt "$seeds/config/"
 printf 'omega, 3\ninitialVelocity; 1\nq 2, x\n' > "$seeds/config/bad.txt"
 cp sequences/gallery/dab.tif "$seeds/frames/"
+cp tests/fuzz/regressions/* "$seeds/frames/"  # inputs that once hung or crashed the reader
 oiiotool sequences/demo/stroke_01.tif --resize 64x52 -d half --compression zip -o "$seeds/frames/small.exr"
 oiiotool sequences/demo/stroke_01.tif --resize 64x52 -d float --compression piz --tile 16 16 -o "$seeds/frames/tiled.exr"
 

@@ -29,7 +29,7 @@ add_library(inkplay_color STATIC color/color_pipeline.cpp)
 target_link_libraries(inkplay_color PUBLIC inkplay_sim PkgConfig::OCIO)
 
 # io/: OpenImageIO: sequences, frames in and out, textures.
-add_library(inkplay_io STATIC io/sequence.cpp io/frame_reader.cpp io/frame_writer.cpp io/textures.cpp
+add_library(inkplay_io STATIC io/sequence.cpp io/exr_header_check.cpp io/frame_reader.cpp io/frame_writer.cpp io/textures.cpp
   io/checkpoint.cpp)
 target_link_libraries(inkplay_io PUBLIC inkplay_sim OpenImageIO::OpenImageIO)
 

@@ -1,5 +1,6 @@
 #include "io/frame_reader.h"
 
+#include "io/exr_header_check.h"
 #include "sim/stamp.h"
 
 #include "common/error.h"
@@ -28,6 +29,8 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, int part
         throw Error(ErrorKind::input_missing, path + ": no such file");
     if (OIIO::Filesystem::file_size(path) == 0)
         corrupt(path, "empty file (0 bytes)");
+    if (const auto problem = exr_header_problem(path))
+        corrupt(path, "not a valid EXR file: " + *problem);
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);  // we unpremultiply ourselves, once
     auto in = OIIO::ImageInput::open(path, &config);

@@ -103,4 +103,10 @@ TEST_CASE("bad_files_are_named_with_the_cause")
     expect(dir / "none.exr", ErrorKind::input_missing, "none.exr: no such file");
     expect(dir.write("empty.tif", ""), ErrorKind::input_corrupt, "empty.tif: empty file");
     expect(dir.write("text.exr", "this is not an image"), ErrorKind::input_corrupt, "text.exr:");
+    // An EXR header attribute that claims more bytes than the file has: OpenEXR 3.1
+    // would allocate them (fuzz_frame_reader found one asking for gigabytes).
+    std::string huge("\x76\x2f\x31\x01\x02\x00\x00\x00", 8);
+    huge += std::string("comments\0string\0", 16) + std::string("\xff\xff\xff\x7f", 4) + "ink";
+    expect(dir.write("huge.exr", huge), ErrorKind::input_corrupt,
+           "huge.exr: not a valid EXR file: attribute 'comments' (string) claims 2147483647 bytes, the file has 3 left");
 }
