@@ -67,7 +67,7 @@ public:
     static size_t bytes_per_site(Channels channels = {});
 
     /// Default tile size: wide rows for streaming, at least ~8 tiles per thread at HD.
-    static constexpr int kTileWidth = 128, kTileHeight = 16;
+    static constexpr int kTileWidth = 64, kTileHeight = 16;
 
 private:
     template <typename Phase> void for_tiles(const std::vector<int>& tiles, Phase&& phase);
