@@ -22,6 +22,10 @@ set(INKPLAY_SANITIZE "" CACHE STRING "sanitizers to build with, e.g. address,und
 if(INKPLAY_SANITIZE)
   add_compile_options(-fsanitize=${INKPLAY_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${INKPLAY_SANITIZE})
+  # No AVX-512/AVX2 kernel versions (sim/vector_clones.h): their ifunc resolvers run
+  # before the TSan runtime is up and crash it. So these stages run the baseline
+  # versions, which the fast-path test then compares with the plain phases.
+  add_compile_definitions(INKPLAY_NO_CLONES)
 endif()
 
 include(cmake/Dependencies.cmake)
