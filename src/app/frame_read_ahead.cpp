@@ -7,19 +7,11 @@ FrameReadAhead::FrameReadAhead(const FrameSource& source, int width, int height)
 {
 }
 
-FrameReadAhead::~FrameReadAhead()
-{
-    if (m_pending.valid())
-        m_pending.wait();
-}
-
 void FrameReadAhead::prefetch(const std::string& path)
 {
     if (m_pending.valid() && m_path == path)
         return;
-    if (m_pending.valid())
-        m_pending.wait();  // a prefetch nobody took (the schedule moved on): let it finish
-    m_path = path;
+    m_path = path;  // (a prefetch nobody took is waited for as m_pending is replaced)
     m_pending = std::async(std::launch::async, [this, path] { return m_source.read(path, m_width, m_height); });
 }
 

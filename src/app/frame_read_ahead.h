@@ -13,9 +13,9 @@ namespace inkplay::app {
 class FrameReadAhead {
 public:
     /// Frames of another size than width x height are an error, as FrameSource says.
+    /// A read still running when it is replaced or destroyed is waited for (a future
+    /// of std::async blocks there); its error, if any, is dropped: nobody asked.
     FrameReadAhead(const FrameSource& source, int width, int height);
-    /// Waits for a read still running (its error, if any, is dropped: nobody asked).
-    ~FrameReadAhead();
 
     /// Starts reading `path` in the background, unless it is already being read.
     void prefetch(const std::string& path);
