@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace inkplay::sim::fast {
@@ -13,12 +14,25 @@ namespace {
 constexpr int kBlock = 128;
 
 /// sim::advect's back trace (eq. 15) for a block of sites, branch-free so that it
-/// vectorises (gathers on AVX2/AVX-512): every corner computed, a dry corner
-/// contributing an exact +0 where the plain trace skips it, which leaves every sum
-/// (non-negative weights, never -0) with the same bits.
+/// vectorises: every corner computed, a dry corner contributing an exact +0 where the
+/// plain trace skips it, which leaves every sum (non-negative weights, never -0) with
+/// the same bits.
+///
+/// Two ways to find the corners. With the default flow parameters a trace moves less
+/// than one site per axis (pfBackDistribution x speedScale x 0.15 < 1), so the four
+/// corners lie in the 3x3 neighbourhood of the site: the block is "local" and every
+/// corner value is one of three contiguous row loads picked by a select (`left`,
+/// `up`). Otherwise (faster flow, or the canvas edge) the corners are gathered
+/// through clamped offsets. Both pick the same values, so the bits do not depend on
+/// which way a block took.
 struct Traces {
-    std::int32_t offset[4][kBlock];  ///< corner offsets into any plane, clamped inside
+    bool local;                      ///< corners from the 3x3 window, else gathered
+    std::int32_t offset[4][kBlock];  ///< gathered: corner offsets into any plane, clamped inside
+    std::int32_t left[kBlock];       ///< local: 1 if the corners' left column is x - 1 (else x)
+    std::int32_t up[kBlock];         ///< local: 1 if the corners' top row is y - 1 (else y)
     float weight[4][kBlock];         ///< bilinear weight, 0 for a dry corner
+    float tx[kBlock], ty[kBlock], bx[kBlock], by[kBlock];
+    std::int32_t cx0[kBlock], cy0[kBlock];
     float total[kBlock];
     float hinder[kBlock];
     int usable[kBlock];
@@ -27,17 +41,33 @@ struct Traces {
 
 enum : int { kKeep = 0, kNewlyWet = 1, kTraced = 2 };
 
+/// The value at corner k of site j from the three rows around it (above, at, below
+/// the site, each indexed at the site's column), as the window path picks it.
+struct Window {
+    const float* rows[3];
+    [[gnu::always_inline]] float corner(int k, int j, std::int32_t left, std::int32_t up) const
+    {
+        // The corner's row: top (k < 2) is y-1 if `up` else y; bottom is y if `up` else y+1.
+        const float* above = rows[0] + j;
+        const float* at = rows[1] + j;
+        const float* below = rows[2] + j;
+        auto column = [&](const float* row) {  // left corner (k even) or right corner
+            return (k & 1) ? select(left != 0, row[0], row[1]) : select(left != 0, row[-1], row[0]);
+        };
+        return (k >> 1) ? select(up != 0, column(at), column(below)) : select(up != 0, column(above), column(at));
+    }
+};
+
 [[gnu::always_inline]] inline void trace_block(const State& st, const InkParams& p, int y, int x0, int n,
                                                Traces& t)
 {
     const int width = st.width(), height = st.height();
-    const std::int32_t stride = std::int32_t(st.rho.stride());
-    const float* rho_base = st.rho.row(0);
     const float* rho = st.rho.row(y) + x0;
     const float* rho_prev = st.rho_prev.row(y) + x0;
     const float* ux = st.ux.row(y) + x0;
     const float* uy = st.uy.row(y) + x0;
     const float back = p.pf_back_distribution, gamma = p.gamma, varsigma = p.varsigma;
+    int far = 0;
 #pragma GCC ivdep
     for (int j = 0; j < n; ++j) {
         const float bx = float(x0 + j) - back * ux[j];
@@ -48,27 +78,88 @@ enum : int { kKeep = 0, kNewlyWet = 1, kTraced = 2 };
         const float ramp = varsigma <= 0.f ? (speed < 0.f ? 0.f : 1.f) : s * s * (3.f - 2.f * s);
         t.hinder[j] = lerpf(1.f, gamma, ramp);
         const int cx0 = (int)std::floor(bx), cy0 = (int)std::floor(by);
-        const float tx = bx - float(cx0), ty = by - float(cy0);
+        t.cx0[j] = cx0;
+        t.cy0[j] = cy0;
+        t.bx[j] = bx;
+        t.by[j] = by;
+        t.tx[j] = bx - float(cx0);
+        t.ty[j] = by - float(cy0);
+        const int dx = cx0 - (x0 + j), dy = cy0 - y;
+        far |= (dx < -1) | (dx > 0) | (dy < -1) | (dy > 0);
+        t.left[j] = dx == -1;
+        t.up[j] = dy == -1;
+        t.mode[j] = !(rho[j] > 0.f) ? kKeep : !(rho_prev[j] > 0.f) ? kNewlyWet : kTraced;
+    }
+    // The window reads x-1..x+1 and y-1..y+1: all inside the canvas, so every corner is.
+    t.local = !far && x0 >= 1 && x0 + n <= width - 1 && y >= 1 && y <= height - 2;
+    if (t.local) {
+        const Window w{{st.rho.row(y - 1) + x0, st.rho.row(y) + x0, st.rho.row(y + 1) + x0}};
+#pragma GCC ivdep
+        for (int j = 0; j < n; ++j) {
+            const float tx = t.tx[j], ty = t.ty[j];
+            // |b - g| < 0.5 on both axes, for the corner g on either side (tx, ty are
+            // exact differences, so these are the plain trace's comparisons)
+            const int near_x[2] = {tx < 0.5f, tx > 0.5f}, near_y[2] = {ty < 0.5f, ty > 0.5f};
+            float total = 0.f;
+            int near_dry = 0;
+            auto corner = [&](auto k_) {  // k as a constant: no control flow in the loop
+                constexpr int k = decltype(k_)::value;
+                const int wet = w.corner(k, j, t.left[j], t.up[j]) > 0.f;
+                const float wx = (k & 1) ? tx : 1.f - tx;
+                const float wy = (k >> 1) ? ty : 1.f - ty;
+                const float weight = select(wet != 0, wx * wy, 0.f);
+                near_dry |= (1 - wet) & near_x[k & 1] & near_y[k >> 1];
+                t.weight[k][j] = weight;
+                total += weight;
+            };
+            corner(std::integral_constant<int, 0>{});
+            corner(std::integral_constant<int, 1>{});
+            corner(std::integral_constant<int, 2>{});
+            corner(std::integral_constant<int, 3>{});
+            t.total[j] = total;
+            t.usable[j] = (1 - near_dry) & (total > 0.f);
+        }
+        return;
+    }
+    const std::int32_t stride = std::int32_t(st.rho.stride());
+    const float* rho_base = st.rho.row(0);
+#pragma GCC ivdep
+    for (int j = 0; j < n; ++j) {
         float total = 0.f;
         bool near_dry = false;
         for (int k = 0; k < 4; ++k) {
-            const int gx = cx0 + (k & 1), gy = cy0 + (k >> 1);
+            const int gx = t.cx0[j] + (k & 1), gy = t.cy0[j] + (k >> 1);
             const bool inside = gx >= 0 && gy >= 0 && gx < width && gy < height;
             const int sx = std::min(std::max(gx, 0), width - 1), sy = std::min(std::max(gy, 0), height - 1);
             const std::int32_t at = sy * stride + sx;
             const float corner_rho = rho_base[at];  // (at is clamped: always a real site)
             const bool wet = inside && corner_rho > 0.f;
-            const float wx = (k & 1) ? tx : 1.f - tx;
-            const float wy = (k >> 1) ? ty : 1.f - ty;
+            const float wx = (k & 1) ? t.tx[j] : 1.f - t.tx[j];
+            const float wy = (k >> 1) ? t.ty[j] : 1.f - t.ty[j];
             const float w = select(wet, wx * wy, 0.f);
-            near_dry |= !wet && std::fabs(bx - float(gx)) < 0.5f && std::fabs(by - float(gy)) < 0.5f;
+            near_dry |= !wet && std::fabs(t.bx[j] - float(gx)) < 0.5f && std::fabs(t.by[j] - float(gy)) < 0.5f;
             t.offset[k][j] = at;
             t.weight[k][j] = w;
             total += w;
         }
         t.total[j] = total;
         t.usable[j] = !near_dry && total > 0.f;
-        t.mode[j] = !(rho[j] > 0.f) ? kKeep : !(rho_prev[j] > 0.f) ? kNewlyWet : kTraced;
+    }
+}
+
+/// Eq. 15's result for one block of one constituent: the weighted corners, then the
+/// hindrance lerp; `corner(k, j)` gives corner k's pigment of site j.
+template <typename Corner>
+[[gnu::always_inline]] inline void blend_block(const Traces& t, const float* own_row, float* out, int n, Corner&& corner)
+{
+#pragma GCC ivdep
+    for (int j = 0; j < n; ++j) {
+        const float own = own_row[j];
+        float sum = 0.f;
+        for (int k = 0; k < 4; ++k)
+            sum += select(t.weight[k][j] > 0.f, t.weight[k][j] * corner(k, j), 0.f);
+        const float traced = select(t.usable[j] != 0, sum / t.total[j], own);
+        out[j] = select(t.mode[j] == kTraced, lerpf(traced, own, t.hinder[j]), own);
     }
 }
 
@@ -89,17 +180,15 @@ void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile)
             const int n = std::min(kBlock, tile.x1 - b0);
             trace_block(st, p, y, b0, n, t);
             for (int c = 0; c < nc; ++c) {
-                const float* pf = st.pf[c].row(0);
-                const float* own_row = st.pf[c].row(y) + b0;
+                const Plane& pf = st.pf[c];
+                const float* own_row = pf.row(y) + b0;
                 float* out = scratch.pf[c].row(y) + b0;
-#pragma GCC ivdep
-                for (int j = 0; j < n; ++j) {
-                    const float own = own_row[j];
-                    float sum = 0.f;
-                    for (int k = 0; k < 4; ++k)
-                        sum += select(t.weight[k][j] > 0.f, t.weight[k][j] * pf[t.offset[k][j]], 0.f);
-                    const float traced = select(t.usable[j] != 0, sum / t.total[j], own);
-                    out[j] = select(t.mode[j] == kTraced, lerpf(traced, own, t.hinder[j]), own);
+                if (t.local) {
+                    const Window w{{pf.row(y - 1) + b0, own_row, pf.row(y + 1) + b0}};
+                    blend_block(t, own_row, out, n, [&](int k, int j) { return w.corner(k, j, t.left[j], t.up[j]); });
+                } else {
+                    const float* base = pf.row(0);
+                    blend_block(t, own_row, out, n, [&](int k, int j) { return base[t.offset[k][j]]; });
                 }
             }
             for (int j = 0; j < n; ++j) {  // eq. 14 for the few sites wet for the first time

@@ -20,9 +20,15 @@ void seep(State& st, const InkParams& p, Tile tile, TileBooks& books)
         bool water = false;
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
             const int n = std::min(kBlock, tile.x1 - b0);
-            for (int j = 0; j < n; ++j)  // eq. 7: the fibres take what they have room for
+            int seeping = 0;
+            for (int j = 0; j < n; ++j) {  // eq. 7: the fibres take what they have room for
                 phi[j] = clampf(s[b0 + j], 0.f, pi - rho[b0 + j]);
-            for (int c = 0; c < nc; ++c) {  // eq. 8, with the rho before seeping
+                seeping |= phi[j] > 0.f;
+            }
+            // Once the surface has seeped, most blocks have nothing to add: their
+            // pigment and distributions are left untouched (the selects below would
+            // rewrite the same bits) and never leave memory.
+            for (int c = 0; c < nc && seeping; ++c) {  // eq. 8, with the rho before seeping
                 float* pf = st.pf[c].row(y) + b0;
                 const float* ps = st.ps[c].row(y) + b0;
                 const float* r = rho + b0;
@@ -32,7 +38,7 @@ void seep(State& st, const InkParams& p, Tile tile, TileBooks& books)
                     pf[j] = select(phi[j] > 0.f, mixed, pf[j]);
                 }
             }
-            for (int i = 0; i < d2q9::q; ++i) {  // at rest: momentum unchanged
+            for (int i = 0; i < d2q9::q && seeping; ++i) {  // at rest: momentum unchanged
                 float* f = st.f[i].row(y) + b0;
                 const float w = d2q9::w[i];
 #pragma GCC ivdep
