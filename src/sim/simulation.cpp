@@ -181,7 +181,7 @@ void Simulation::fused_phases()
     State& st = m_state;
     const InkParams& p = m_params;
     for_tiles(m_active, [&](Tile tile, TileBooks&) {
-        blocking(st, p, tile);
+        fast::blocking(st, p, tile);
         fast::collide(st, p, tile);
     });
     for_tiles(m_active, [&](Tile tile, TileBooks& books) {

@@ -23,6 +23,8 @@ namespace inkplay::sim::fast {
     return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & m) | (std::bit_cast<std::uint32_t>(b) & ~m));
 }
 
+/// = sim::blocking.
+void blocking(State& st, const InkParams& p, Tile tile);
 /// = sim::collide.
 void collide(State& st, const InkParams& p, Tile tile);
 /// = sim::seep when no velocity is imposed this step (else the plain seep runs).

@@ -1,0 +1,92 @@
+#include "sim/fast/kernels.h"
+#include "sim/math.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <utility>
+
+namespace inkplay::sim::fast {
+
+namespace {
+
+/// f(i) for the neighbours i = 1 .. 8, each i a compile-time constant.
+template <typename F> [[gnu::always_inline]] inline void each_neighbour(F&& f)
+{
+    [&]<int... I>(std::integer_sequence<int, I...>) __attribute__((always_inline)) { (f(std::integral_constant<int, I + 1>{}), ...); }(
+        std::make_integer_sequence<int, d2q9::q - 1>{});
+}
+
+/// sim::blocking for the sites x0 <= x < x1 of an interior row (its eight neighbours
+/// all on the canvas, no wrap): every site computed as if dry, kept by a select, the
+/// neighbours' rows read at +-1 offsets.
+[[gnu::always_inline]] inline void blocking_row(State& st, const InkParams& p, int y, int x0, int x1)
+{
+    const int glue = st.channels.glue();
+    const float sqrt2 = 1.41421356f;
+    const float q0 = p.q[0], q1 = p.q[1], q2 = p.q[2], theta = p.theta, pinning_kappa = p.pinning_kappa;
+    const float k0 = p.k[0], k1 = p.k[1], k2 = p.k[2], k3 = p.k[3], k4 = p.k[4];
+    const bool glue_step = theta <= 0.f;  // smoothstep(0, theta, g) with an empty range
+    const float* rho_above = st.rho.row(y - 1);
+    const float* rho = st.rho.row(y);
+    const float* rho_below = st.rho.row(y + 1);
+    const float* glue_above = st.pf[glue].row(y - 1);
+    const float* g = st.pf[glue].row(y);
+    const float* glue_below = st.pf[glue].row(y + 1);
+    const float* G = st.grain.row(y);
+    const float* A = st.alum.row(y);
+    const float* P = st.pinning.row(y);
+    const float* h = st.h.row(y);
+    float* kappa = st.kappa.row(y);
+    std::uint8_t* pinned = st.pinned.row(y);
+#pragma GCC ivdep
+    for (int x = x0; x < x1; ++x) {
+        // Neighbour i of eq. 13 is (x + ex[i], y + ey[i]); i = 1 .. 8 in lattice order,
+        // each a constant, so that every read is a plain row load.
+        auto at = [&](auto i, const float* above, const float* here, const float* below) __attribute__((always_inline)) {
+            constexpr int ex = d2q9::ex[i], ey = d2q9::ey[i];
+            return (ey < 0 ? above : ey > 0 ? below : here)[x + ex];
+        };
+        float arriving_glue = 0.f;
+        each_neighbour([&](auto i) __attribute__((always_inline)) {
+            const bool wet = at(i, rho_above, rho, rho_below) > 0.f;
+            arriving_glue = select(wet, std::max(arriving_glue, at(i, glue_above, g, glue_below)), arriving_glue);
+        });
+        const float t = clampf((arriving_glue - 0.f) / (theta - 0.f), 0.f, 1.f);
+        const float ramp = select(glue_step, select(arriving_glue < 0.f, 0.f, 1.f), t * t * (3.f - 2.f * t));
+        const float sigma = q0 + q1 * h[x] + q2 * lerpf(G[x], P[x], ramp);
+        int below = 1;
+        each_neighbour([&](auto i) __attribute__((always_inline)) {
+            const float limit = i <= 4 ? sigma : sqrt2 * sigma;
+            below &= at(i, rho_above, rho, rho_below) < limit;
+        });
+        const int pin = below & !(rho[x] > 0.f);
+        pinned[x] = std::uint8_t(pin);
+        const float open = k0 + k1 * G[x] + k2 * A[x] + k3 * g[x] + k4 * h[x];
+        kappa[x] = select(pin != 0, pinning_kappa, open);
+    }
+}
+
+}  // namespace
+
+INKPLAY_VECTOR_CLONES
+void blocking(State& st, const InkParams& p, Tile tile)
+{
+    const int width = st.width(), height = st.height();
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        const bool interior_row = !st.periodic && y >= 1 && y <= height - 2;
+        const int x0 = interior_row ? std::max(tile.x0, 1) : tile.x1;
+        const int x1 = interior_row ? std::min(tile.x1, width - 1) : tile.x1;
+        if (x0 < x1) {
+            blocking_row(st, p, y, x0, x1);
+            // The canvas edge (or a periodic seam): the plain phase, site by site.
+            if (tile.x0 < x0)
+                sim::blocking(st, p, Tile{tile.x0, x0, y, y + 1});
+            if (x1 < tile.x1)
+                sim::blocking(st, p, Tile{x1, tile.x1, y, y + 1});
+        } else {
+            sim::blocking(st, p, Tile{tile.x0, tile.x1, y, y + 1});
+        }
+    }
+}
+
+}  // namespace inkplay::sim::fast
