@@ -66,8 +66,11 @@ public:
     /// Bytes per site of the whole allocation (state + scratch), for the RAM estimate.
     static size_t bytes_per_site(Channels channels = {});
 
-    /// Default tile size: wide rows for streaming, at least ~8 tiles per thread at HD.
-    static constexpr int kTileWidth = 64, kTileHeight = 16;
+    /// Default tile size: at least ~8 tiles per thread at HD; 128 sites (512 bytes)
+    /// per row so that each plane's rows are runs the hardware prefetcher follows
+    /// (measured: 1920x1080 fully wet ~1.2x faster than 64x16, a 10 % stroke still
+    /// ~6x faster than the fully wet frame).
+    static constexpr int kTileWidth = 128, kTileHeight = 8;
 
 private:
     template <typename Phase> void for_tiles(const std::vector<int>& tiles, Phase&& phase);
