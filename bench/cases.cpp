@@ -122,8 +122,8 @@ Result lbm_case(int w, int h, int threads, bool quick)
     sim::State& st = sim.mutable_state();
     st.kappa.fill(0.f);
     st.pinned.fill(0);
-    sim::Scratch scratch;
-    scratch.reset(w, h, st.channels);
+    sim::Scratch scratch;  // the plain pull's second lattice
+    scratch.reset(w, h, st.channels, g_reference);
     const sim::InkParams p = sim.params();
     auto rows = [&](auto&& phase) {  // bands of 16 rows, as the tile scheduler cuts them
         tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& r) {
@@ -137,13 +137,18 @@ Result lbm_case(int w, int h, int threads, bool quick)
             rows([&](sim::Tile t, sim::TileBooks& b) { sim::stream(st, p, scratch, t, b); });
             std::swap(st.f, scratch.f);
             rows([&](sim::Tile t, sim::TileBooks& b) { sim::macroscopic(st, p, t, b); });
-        } else {  // as the fast path runs them: macroscopic fused into streaming
+        } else {  // as the fast path runs them: streaming in place, macroscopic fused into it
             rows([&](sim::Tile t, sim::TileBooks&) { sim::fast::collide(st, p, t); });
-            rows([&](sim::Tile t, sim::TileBooks& b) {
-                sim::stream(st, p, scratch, t, b);
-                sim::fast::macroscopic(st, scratch.f, p, t, b);
+            const auto lattice = sim::fast::streamed_lattice(st);
+            rows([&](sim::Tile t, sim::TileBooks& b) {  // a band is a whole tile row
+                sim::fast::stream_links(st, p, t, b);
+                sim::fast::macroscopic(st, lattice, p, sim::fast::streamed_parts(t).own, b);
+                sim::fast::macroscopic(st, lattice, p, sim::fast::streamed_parts(t).right, b);
             });
-            std::swap(st.f, scratch.f);
+            rows([&](sim::Tile t, sim::TileBooks& b) {
+                sim::fast::macroscopic(st, lattice, p, sim::fast::streamed_parts(t).bottom, b);
+            });
+            sim::fast::rename_streamed_planes(st);
         }
     }, quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
     double bytes = 0;

@@ -22,10 +22,11 @@ struct Tile {
 };
 
 /// Double buffers the pull phases write into before they are swapped in.
+/// (The fast path streams in place: `f` stays empty unless the plain path runs.)
 struct Scratch {
     std::array<Plane, d2q9::q> f;
     std::vector<Plane> pf;
-    void reset(int width, int height, Channels channels);
+    void reset(int width, int height, Channels channels, bool lattice = true);
 };
 
 /// A site where the numbers left the model's domain (the guard of macroscopic()).

@@ -11,10 +11,10 @@
 
 namespace inkplay::sim {
 
-void Scratch::reset(int width, int height, Channels channels)
+void Scratch::reset(int width, int height, Channels channels, bool lattice)
 {
     for (auto& fi : f)
-        fi.reset(width, height);
+        fi.reset(lattice ? width : 0, lattice ? height : 0);
     pf.clear();
     for (int c = 0; c < channels.count(); ++c)
         pf.emplace_back(width, height);
@@ -28,8 +28,16 @@ Simulation::Simulation(int width, int height, const InkParams& params, Channels 
 Simulation::Simulation(State state, const InkParams& params)
     : m_state(std::move(state)), m_params(params)
 {
-    m_scratch.reset(m_state.width(), m_state.height(), m_state.channels);
+    m_scratch.reset(m_state.width(), m_state.height(), m_state.channels, false);
     set_tiling(kTileWidth, kTileHeight);
+}
+
+void Simulation::set_reference_path(bool reference)
+{
+    m_reference = reference;
+    if (reference && m_scratch.f[0].empty())  // the plain pull streams into a second lattice
+        for (auto& fi : m_scratch.f)
+            fi.reset(m_state.width(), m_state.height());
 }
 
 void Simulation::set_tiling(int tile_width, int tile_height, bool skip_dry)
@@ -69,6 +77,7 @@ template <typename Phase> void Simulation::for_tiles(const std::vector<int>& til
 void Simulation::scan_for_water()
 {
     const State& st = m_state;
+    const bool lattice = !m_scratch.f[0].empty();
     m_water_now.assign(m_tiles.size(), 0);
     parallel_for_index(m_tiles.size(), [&](size_t t) {
         const Tile& tile = m_tiles[t];
@@ -77,7 +86,7 @@ void Simulation::scan_for_water()
             for (int x = tile.x0; x < tile.x1 && !water; ++x) {
                 water = st.s.at(x, y) != 0.f || st.rho.at(x, y) != 0.f || st.deposited.at(x, y);
                 for (int i = 0; i < d2q9::q; ++i)
-                    water |= st.f[i].at(x, y) != 0.f || m_scratch.f[i].at(x, y) != 0.f;
+                    water |= st.f[i].at(x, y) != 0.f || (lattice && m_scratch.f[i].at(x, y) != 0.f);
             }
         m_water_now[t] = water;
     });
@@ -89,19 +98,41 @@ void Simulation::plan_step()
 {
     if (m_rescan)
         scan_for_water();
-    if (!m_skip_dry) {
+    if (!m_skip_dry)
         m_active = m_all;
-        return;
-    }
+    else
+        find_active_tiles();
+    m_active_rows.clear();
+    for (size_t a = 0; a < m_active.size(); ++a)
+        if (a == 0 || m_active[a] / m_tiles_x != m_active[a - 1] / m_tiles_x)
+            m_active_rows.push_back({int(a), int(a) + 1});
+        else
+            m_active_rows.back().second = int(a) + 1;
+}
+
+void Simulation::find_active_tiles()
+{
+    // A tile runs if it or a neighbouring tile holds water (now or a step ago): water
+    // moves at most one site per step, and a dry tile's links to a wet one carry what
+    // the wet one streams. On a periodic canvas the neighbours wrap around.
     m_active.clear();
+    const bool wrap = m_state.periodic;
+    auto had_water = [&](int nx, int ny) {
+        if (wrap) {
+            nx = (nx + m_tiles_x) % m_tiles_x;
+            ny = (ny + m_tiles_y) % m_tiles_y;
+        } else if (nx < 0 || ny < 0 || nx >= m_tiles_x || ny >= m_tiles_y) {
+            return false;
+        }
+        const int n = ny * m_tiles_x + nx;
+        return bool(m_water_now[n] || m_water_before[n]);
+    };
     for (int ty = 0; ty < m_tiles_y; ++ty)
         for (int tx = 0; tx < m_tiles_x; ++tx) {
             bool near_water = false;
-            for (int ny = std::max(0, ty - 1); ny <= std::min(m_tiles_y - 1, ty + 1) && !near_water; ++ny)
-                for (int nx = std::max(0, tx - 1); nx <= std::min(m_tiles_x - 1, tx + 1); ++nx) {
-                    const int n = ny * m_tiles_x + nx;
-                    near_water |= m_water_now[n] || m_water_before[n];
-                }
+            for (int dy = -1; dy <= 1 && !near_water; ++dy)
+                for (int dx = -1; dx <= 1 && !near_water; ++dx)
+                    near_water = had_water(tx + dx, ty + dy);
             if (near_water)
                 m_active.push_back(ty * m_tiles_x + tx);
         }
@@ -172,29 +203,60 @@ void Simulation::reference_phases()
 
 void Simulation::fused_phases()
 {
-    // The same phases, fast kernels, three passes instead of six: a pass runs one
-    // phase after another on a tile while its planes are in cache. That is safe where
-    // no phase of the pair reads, on a neighbouring tile, a plane the other writes:
-    // collide writes only its own f, which blocking never reads; macroscopic only
-    // its own streamed f, rho and u, which streaming never reads; fixture only its own
-    // advected pf, px, h and rho_trim, which advection never reads. Same bits.
+    // The same phases, fast kernels, in fewer passes: a pass runs one phase after
+    // another on a tile while its planes are in cache. That is safe where no phase of
+    // the pair reads, on a neighbouring tile, a plane the other writes: collide writes
+    // only its own f, which blocking never reads; fixture only its own advected pf,
+    // px, h and rho_trim, which advection never reads. Streaming runs in place, link
+    // by link (fast/kernels.h), a tile row at a time; each site gets its macroscopic
+    // update as soon as every link into it has run: most in the same pass, the tiles'
+    // last rows in a short pass after. Same bits.
     State& st = m_state;
     const InkParams& p = m_params;
     for_tiles(m_active, [&](Tile tile, TileBooks&) {
         fast::blocking(st, p, tile);
         fast::collide(st, p, tile);
     });
-    for_tiles(m_active, [&](Tile tile, TileBooks& books) {
-        stream(st, p, m_scratch, tile, books);
-        fast::macroscopic(st, m_scratch.f, p, tile, books);
-    });
-    std::swap(st.f, m_scratch.f);
+    stream_in_place();
     check_divergence();
     for_tiles(m_active, [&](Tile tile, TileBooks&) {
         fast::advect(st, p, m_scratch, tile);
         fast::fixture(st, m_scratch.pf, p, tile);
     });
     std::swap(st.pf, m_scratch.pf);
+}
+
+void Simulation::stream_in_place()
+{
+    State& st = m_state;
+    const InkParams& p = m_params;
+    const std::array<Plane*, d2q9::q> lattice = fast::streamed_lattice(st);
+    if (st.periodic) {  // links wrap around into parts already updated: all links first
+        for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::stream_links(st, p, tile, books); });
+        for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::macroscopic(st, lattice, p, tile, books); });
+        fast::rename_streamed_planes(st);
+        return;
+    }
+    // A tile row from left to right: after a tile's links its own part is final, and
+    // the last column of the tile before it (still in cache) too.
+    parallel_for_index(m_active_rows.size(), [&](size_t r) {
+        const auto [first, last] = m_active_rows[r];
+        for (int a = first; a < last; ++a) {
+            const int t = m_active[a];
+            fast::stream_links(st, p, m_tiles[t], m_books[t]);
+            fast::macroscopic(st, lattice, p, fast::streamed_parts(m_tiles[t]).own, m_books[t]);
+            if (a > first)
+                fast::macroscopic(st, lattice, p, fast::streamed_parts(m_tiles[m_active[a - 1]]).right,
+                                  m_books[m_active[a - 1]]);
+        }
+        fast::macroscopic(st, lattice, p, fast::streamed_parts(m_tiles[m_active[last - 1]]).right,
+                          m_books[m_active[last - 1]]);
+    });
+    // The last rows, once the tile row below has streamed.
+    for_tiles(m_active, [&](Tile tile, TileBooks& books) {
+        fast::macroscopic(st, lattice, p, fast::streamed_parts(tile).bottom, books);
+    });
+    fast::rename_streamed_planes(st);
 }
 
 void Simulation::check_divergence() const
@@ -231,7 +293,7 @@ double Simulation::total_water() const
 
 size_t Simulation::bytes_per_site(Channels channels)
 {
-    const size_t scratch = (d2q9::q + channels.count()) * sizeof(float);
+    const size_t scratch = channels.count() * sizeof(float);  // advection's second pf (streaming is in place)
     return State::bytes_per_site(channels) + scratch;
 }
 

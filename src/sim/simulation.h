@@ -53,7 +53,7 @@ public:
     void set_tiling(int tile_width, int tile_height, bool skip_dry = true);
     /// Runs the plain phases of phases.h instead of the fast kernels of
     /// fast/kernels.h: the reference the tests compare the fast path with.
-    void set_reference_path(bool reference) { m_reference = reference; }
+    void set_reference_path(bool reference);
     int tile_count() const { return int(m_tiles.size()); }
     /// Tiles the last step ran.
     int active_tiles() const { return m_last_active; }
@@ -75,6 +75,8 @@ public:
 private:
     template <typename Phase> void for_tiles(const std::vector<int>& tiles, Phase&& phase);
     void plan_step();
+    void stream_in_place();  ///< the fast path's streaming and macroscopic update
+    void find_active_tiles();  ///< m_active: the tiles with water in or next to them
     void scan_for_water();
     void check_divergence() const;
     void reference_phases();  ///< blocking .. fixture, the plain phases, one pass each
@@ -95,6 +97,8 @@ private:
     std::vector<TileBooks> m_books;
     std::vector<std::uint8_t> m_water_now, m_water_before;  ///< per tile, end of the last two steps
     std::vector<int> m_active, m_all;
+    /// m_active cut into tile rows: [first, last) ranges of it, each one tile row.
+    std::vector<std::pair<int, int>> m_active_rows;
     int m_last_active = 0;
 };
 

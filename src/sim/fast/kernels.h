@@ -9,6 +9,7 @@
 #include "sim/phases.h"
 #include "sim/vector_clones.h"
 
+#include <array>
 #include <bit>
 #include <cstdint>
 
@@ -29,9 +30,32 @@ void blocking(State& st, const InkParams& p, Tile tile);
 void collide(State& st, const InkParams& p, Tile tile);
 /// = sim::seep when no velocity is imposed this step (else the plain seep runs).
 void seep(State& st, const InkParams& p, Tile tile, TileBooks& books);
-/// = sim::macroscopic (the books too: sums in site order), on the distributions `f`
-/// (the streamed lattice, before it is swapped into the state).
-void macroscopic(State& st, std::array<Plane, d2q9::q>& f, const InkParams& p, Tile tile, TileBooks& books);
+/// = sim::macroscopic on the distributions f[i] (the streamed lattice wherever it is:
+/// streamed_lattice()). The books: the tile's first bad site in row-major order
+/// whatever order its parts come in, the evaporation summed in site order per call.
+void macroscopic(State& st, const std::array<Plane*, d2q9::q>& f, const InkParams& p, Tile tile, TileBooks& books);
+
+/// Streaming in place (the values of sim::stream, without its second lattice).
+/// Streaming mixes the two values of each link, f_i(x - e_i) and f_opp(x) (eq. 9),
+/// into the two values leaving it; stream_links() does that for the links a tile
+/// owns, those from each of its sites x to x - e_i for i in kOwnedDirections, and
+/// stores each result in the slot its partner came from. Every slot belongs to one
+/// link, so tiles run in parallel touching disjoint values. Until
+/// rename_streamed_planes() swaps the planes of the owned directions with their
+/// opposites, the streamed direction i is in the plane streamed_lattice()[i].
+inline constexpr int kOwnedDirections[4] = {2, 3, 6, 7};  ///< e = (1,0), (0,1), (1,1), (-1,1)
+void stream_links(State& st, const InkParams& p, Tile tile, TileBooks& books);
+std::array<Plane*, d2q9::q> streamed_lattice(State& st);
+void rename_streamed_planes(State& st);
+/// A tile's sites by the links that stream into them: `own` only from the tile's own
+/// links and those of the tile to its left on the same tile row; `right` (its last
+/// column) also from the tile to its right; `bottom` (its last row) also from the
+/// tile row below. A part's streamed values are final once those tiles have run
+/// stream_links() (a dry tile that does not run sends nothing).
+struct StreamedParts {
+    Tile own, right, bottom;
+};
+StreamedParts streamed_parts(Tile tile);
 /// = sim::advect (the plain phase on a periodic canvas).
 void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
 /// = sim::fixture, on the flow pigment `pf` (the advected one, before it is swapped

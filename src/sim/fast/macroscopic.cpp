@@ -67,13 +67,13 @@ template <int... I>
 }  // namespace
 
 INKPLAY_VECTOR_CLONES
-void macroscopic(State& st, std::array<Plane, d2q9::q>& lattice, const InkParams& p, Tile tile, TileBooks& books)
+void macroscopic(State& st, const std::array<Plane*, d2q9::q>& lattice, const InkParams& p, Tile tile, TileBooks& books)
 {
     BlockNotes notes;
     for (int y = tile.y0; y < tile.y1; ++y) {
         float* f[d2q9::q];
         for (int i = 0; i < d2q9::q; ++i)
-            f[i] = lattice[i].row(y);
+            f[i] = lattice[i]->row(y);
         double evaporated = 0.0;
         int water = 0;
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
@@ -81,7 +81,8 @@ void macroscopic(State& st, std::array<Plane, d2q9::q>& lattice, const InkParams
             macroscopic_block(f, st.rho.row(y), st.ux.row(y), st.uy.row(y), b0, n, p, notes, water,
                               std::make_integer_sequence<int, d2q9::q>());
             for (int j = 0; j < n; ++j) {  // in site order: the guard's first site, the books' sum
-                if (!books.divergence.found && notes.bad[j])
+                const Divergence& d = books.divergence;
+                if (notes.bad[j] && (!d.found || y < d.y || (y == d.y && b0 + j < d.x)))
                     books.divergence = {true, b0 + j, y, notes.before[j], notes.speed[j]};
                 if (notes.evaporates[j])
                     evaporated += double(notes.before[j]) - double(notes.after[j]);
