@@ -155,8 +155,8 @@ Result lbm_case(int w, int h, int threads, bool quick)
     for (const auto& phase : sim::step_traffic({}, false))
         if (phase.phase == "collide" || (g_reference && (phase.phase == "stream" || phase.phase == "macroscopic")))
             bytes += phase.total();
-    for (const auto& phase : sim::step_traffic({}, true))
-        if (!g_reference && phase.phase == "stream+macroscopic")
+    for (const auto& phase : sim::step_traffic({}, true, 16))  // bands of 16 rows
+        if (!g_reference && (phase.phase == "stream+macroscopic" || phase.phase.rfind("macroscopic (", 0) == 0))
             bytes += phase.total();
     return make("lbm", w, h, threads, t, bytes);
 }

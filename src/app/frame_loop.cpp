@@ -96,10 +96,12 @@ void run_job(const Job& job, Reporter& reporter)
 
     const int input_channels =
         3 + (first_pixels.alpha ? 1 : 0) + (first_pixels.water ? 1 : 0) + (first_pixels.glue ? 1 : 0);
-    const MemoryEstimate memory =
-        estimate_memory(width, height, input_channels, sink.channel_count(), sink.bytes_per_channel());
+    const size_t bytes_per_site =
+        sim::Simulation::bytes_per_site({}, sim::fast::can_advect_in_place(ink_params(params), false));
+    const MemoryEstimate memory = estimate_memory(width, height, bytes_per_site, input_channels,
+                                                  sink.channel_count(), sink.bytes_per_channel());
     reporter.info(format("inkplay: {}x{} sites, {} frames, {}; {} B/site for the simulation", width, height,
-                         schedule.size(), memory.describe(), sim::Simulation::bytes_per_site()));
+                         schedule.size(), memory.describe(), bytes_per_site));
     reporter.info(format("colour: {} -> {} (working) -> {}, config {}",
                          colour.space_for(params.text("inputColorSpace"), *first->input), colour.working_space(),
                          sink.output_space(), colour.config_path()));

@@ -1,7 +1,5 @@
 #include "app/memory_estimate.h"
 
-#include "sim/simulation.h"
-
 #include <OpenImageIO/strutil.h>
 
 #include <fstream>
@@ -18,13 +16,13 @@ double resident_bytes()
     return double(pages_resident) * double(::sysconf(_SC_PAGESIZE));
 }
 
-MemoryEstimate estimate_memory(int width, int height, int input_channels, int output_channels,
-                               int output_bytes_per_channel)
+MemoryEstimate estimate_memory(int width, int height, size_t simulation_bytes_per_site, int input_channels,
+                               int output_channels, int output_bytes_per_channel)
 {
     const double sites = double(width) * height, f = sizeof(float);
     MemoryEstimate m;
     m.resident = resident_bytes();
-    m.simulation = sites * double(sim::Simulation::bytes_per_site());
+    m.simulation = sites * double(simulation_bytes_per_site);
     // One frame in: the decoded pixels (and their display-window copy), the planes
     // taken from them, the stamp (water + constituents) and its alpha.
     const double in = sites * f * (2.0 * input_channels + input_channels + 6 + 1);

@@ -17,10 +17,11 @@ struct MemoryEstimate {
     std::string describe() const;
 };
 
-/// `input_channels` of the frames read, `output_channels` written (RGBA + AOVs),
+/// `simulation_bytes_per_site` from Simulation::bytes_per_site(), `input_channels` of
+/// the frames read, `output_channels` written (RGBA + AOVs),
 /// `output_bytes_per_channel` of the file's pixel type.
-MemoryEstimate estimate_memory(int width, int height, int input_channels, int output_channels,
-                               int output_bytes_per_channel);
+MemoryEstimate estimate_memory(int width, int height, size_t simulation_bytes_per_site, int input_channels,
+                               int output_channels, int output_bytes_per_channel);
 
 /// Bytes resident now, 0 where /proc is not there.
 double resident_bytes();

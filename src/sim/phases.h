@@ -22,11 +22,12 @@ struct Tile {
 };
 
 /// Double buffers the pull phases write into before they are swapped in.
-/// (The fast path streams in place: `f` stays empty unless the plain path runs.)
+/// (The fast path streams in place and mostly advects in place: `f` stays empty
+/// unless the plain path runs, `pf` unless advection cannot run in place.)
 struct Scratch {
     std::array<Plane, d2q9::q> f;
     std::vector<Plane> pf;
-    void reset(int width, int height, Channels channels, bool lattice = true);
+    void reset(int width, int height, Channels channels, bool lattice = true, bool pigment = true);
 };
 
 /// A site where the numbers left the model's domain (the guard of macroscopic()).

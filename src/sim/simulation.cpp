@@ -11,13 +11,14 @@
 
 namespace inkplay::sim {
 
-void Scratch::reset(int width, int height, Channels channels, bool lattice)
+void Scratch::reset(int width, int height, Channels channels, bool lattice, bool pigment)
 {
     for (auto& fi : f)
         fi.reset(lattice ? width : 0, lattice ? height : 0);
     pf.clear();
-    for (int c = 0; c < channels.count(); ++c)
-        pf.emplace_back(width, height);
+    if (pigment)
+        for (int c = 0; c < channels.count(); ++c)
+            pf.emplace_back(width, height);
 }
 
 Simulation::Simulation(int width, int height, const InkParams& params, Channels channels)
@@ -28,7 +29,7 @@ Simulation::Simulation(int width, int height, const InkParams& params, Channels 
 Simulation::Simulation(State state, const InkParams& params)
     : m_state(std::move(state)), m_params(params)
 {
-    m_scratch.reset(m_state.width(), m_state.height(), m_state.channels, false);
+    m_scratch.reset(m_state.width(), m_state.height(), m_state.channels, false, false);
     set_tiling(kTileWidth, kTileHeight);
 }
 
@@ -38,6 +39,13 @@ void Simulation::set_reference_path(bool reference)
     if (reference && m_scratch.f[0].empty())  // the plain pull streams into a second lattice
         for (auto& fi : m_scratch.f)
             fi.reset(m_state.width(), m_state.height());
+}
+
+void Simulation::need_pigment_scratch()
+{
+    if (m_scratch.pf.empty())
+        for (int c = 0; c < m_state.channels.count(); ++c)
+            m_scratch.pf.emplace_back(m_state.width(), m_state.height());
 }
 
 void Simulation::set_tiling(int tile_width, int tile_height, bool skip_dry)
@@ -56,6 +64,10 @@ void Simulation::set_tiling(int tile_width, int tile_height, bool skip_dry)
                                std::min(h, (ty + 1) * tile_height)});
         }
     m_books.assign(m_tiles.size(), {});
+    m_tile_width = tile_width;
+    m_row_edges.clear();  // the first and last rows of every even tile row (in-place advection)
+    for (int c = 0; c < m_state.channels.count(); ++c)
+        m_row_edges.emplace_back(w, 2 * ((m_tiles_y + 1) / 2), Plane::Uninitialized{});
     m_skip_dry = skip_dry;
     m_rescan = true;
 }
@@ -108,6 +120,20 @@ void Simulation::plan_step()
             m_active_rows.push_back({int(a), int(a) + 1});
         else
             m_active_rows.back().second = int(a) + 1;
+    m_tile_active.assign(m_tiles.size(), 0);
+    for (int t : m_active)
+        m_tile_active[t] = 1;
+    m_rows.resize(m_active_rows.size());
+    for (size_t r = 0; r < m_active_rows.size(); ++r) {
+        fast::TileRow& row = m_rows[r];
+        row.ty = m_active[m_active_rows[r].first] / m_tiles_x;
+        row.tiles.clear();
+        for (int a = m_active_rows[r].first; a < m_active_rows[r].second; ++a)
+            row.tiles.push_back(m_tiles[m_active[a]]);
+        row.active = m_tile_active.data();
+        row.tiles_x = m_tiles_x;
+        row.tile_width = m_tile_width;
+    }
 }
 
 void Simulation::find_active_tiles()
@@ -196,6 +222,7 @@ void Simulation::reference_phases()
     std::swap(st.f, m_scratch.f);
     for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, tile, books); });
     check_divergence();
+    need_pigment_scratch();
     for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
     std::swap(st.pf, m_scratch.pf);
     for_tiles(m_active, [&](Tile tile, TileBooks&) { fixture(st, p, tile); });
@@ -219,6 +246,19 @@ void Simulation::fused_phases()
     });
     stream_in_place();
     check_divergence();
+    if (fast::can_advect_in_place(p, st.periodic)) {
+        for (int parity : {0, 1}) {  // even tile rows, then odd ones (fast/kernels.h)
+            m_rows_now.clear();
+            for (const fast::TileRow& row : m_rows)
+                if (row.ty % 2 == parity)
+                    m_rows_now.push_back(&row);
+            parallel_for_index(m_rows_now.size(), [&](size_t r) {
+                fast::advect_fixture_in_place(st, p, *m_rows_now[r], m_row_edges);
+            });
+        }
+        return;
+    }
+    need_pigment_scratch();
     for_tiles(m_active, [&](Tile tile, TileBooks&) {
         fast::advect(st, p, m_scratch, tile);
         fast::fixture(st, m_scratch.pf, p, tile);
@@ -291,10 +331,13 @@ double Simulation::total_water() const
     return total;
 }
 
-size_t Simulation::bytes_per_site(Channels channels)
+size_t Simulation::bytes_per_site(Channels channels, bool advect_in_place)
 {
-    const size_t scratch = channels.count() * sizeof(float);  // advection's second pf (streaming is in place)
-    return State::bytes_per_site(channels) + scratch;
+    // Streaming is in place; advection in place keeps two rows of every two tile
+    // rows, else it needs a second pf.
+    const size_t pigment = channels.count() * sizeof(float);
+    const size_t extra = advect_in_place ? (pigment + kTileHeight - 1) / kTileHeight : pigment;
+    return State::bytes_per_site(channels) + extra;
 }
 
 }  // namespace inkplay::sim

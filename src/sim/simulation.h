@@ -9,6 +9,7 @@
 /// cost of a step follows the wet area. Results do not depend on the tiling, on
 /// skipping, or on the threads (tested).
 
+#include "sim/fast/kernels.h"
 #include "sim/params.h"
 #include "sim/phases.h"
 #include "sim/stamp.h"
@@ -64,7 +65,7 @@ public:
     double total_water() const;
 
     /// Bytes per site of the whole allocation (state + scratch), for the RAM estimate.
-    static size_t bytes_per_site(Channels channels = {});
+    static size_t bytes_per_site(Channels channels = {}, bool advect_in_place = true);
 
     /// Default tile size: at least ~8 tiles per thread at HD; 128 sites (512 bytes)
     /// per row so that each plane's rows are runs the hardware prefetcher follows
@@ -75,6 +76,7 @@ public:
 private:
     template <typename Phase> void for_tiles(const std::vector<int>& tiles, Phase&& phase);
     void plan_step();
+    void need_pigment_scratch();  ///< allocates the second pf the plain advection writes
     void stream_in_place();  ///< the fast path's streaming and macroscopic update
     void find_active_tiles();  ///< m_active: the tiles with water in or next to them
     void scan_for_water();
@@ -99,6 +101,11 @@ private:
     std::vector<int> m_active, m_all;
     /// m_active cut into tile rows: [first, last) ranges of it, each one tile row.
     std::vector<std::pair<int, int>> m_active_rows;
+    std::vector<std::uint8_t> m_tile_active;  ///< 1 for the tiles in m_active
+    std::vector<fast::TileRow> m_rows;        ///< m_active_rows as the in-place advection takes them
+    std::vector<const fast::TileRow*> m_rows_now;
+    std::vector<Plane> m_row_edges;  ///< fast::advect_fixture_in_place's copies
+    int m_tile_width = 1;
     int m_last_active = 0;
 };
 

@@ -1,10 +1,11 @@
 #include "sim/traffic.h"
 
 #include "sim/lattice.h"
+#include "sim/simulation.h"
 
 namespace inkplay::sim {
 
-std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused)
+std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused, int tile_height)
 {
     const double f = sizeof(float), q = d2q9::q, nc = ch.count(), mask = 1;
     // {phase, read, written in place, written to a fresh buffer}
@@ -17,12 +18,17 @@ std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused)
             // blocking's rho, G, A, P, h, glue and collide's f (rho once); kappa, pinned
             // fresh, f in place
             phase("blocking+collide", 6 * f + q * f, q * f, f + mask),
-            // kappa, pinned, f (+ neighbour rows); the streamed lattice fresh, rescaled in
+            // kappa, pinned, f (+ neighbour rows); f streamed in place, rescaled in
             // cache; rho, ux, uy fresh
-            phase("stream+macroscopic", f + mask + q * f, 0, q * f + 3 * f),
+            phase("stream+macroscopic", f + mask + q * f, q * f, 3 * f),
+            // the tiles' last rows once more: f in place, rho, ux, uy fresh
+            phase("macroscopic (tiles' last rows)", q * f / tile_height, q * f / tile_height, 3 * f / tile_height),
             // advection's rho, rho_prev, ux, uy, pf; fixture's px, h, rho_trim (the rest
-            // in cache); the advected pf fresh, px, h, rho_trim in place
-            phase("advect+fixture", 4 * f + nc * f + nc * f + 2 * f, nc * f + 2 * f, nc * f),
+            // in cache); pf, px, h, rho_trim in place
+            phase("advect+fixture", 4 * f + nc * f + nc * f + 2 * f, 2 * nc * f + 2 * f, 0),
+            // in-place advection's copies of the first and last rows of every other tile
+            // row: read, written fresh, read back by the tile rows next to them
+            phase("advection's kept rows", 2 * nc * f / tile_height, 0, nc * f / tile_height),
         };
     return {
         // s, rho, deposited mask; rho in place, rho_prev fresh (s, f, pf only where water seeps)
@@ -45,7 +51,7 @@ std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused)
 double bytes_per_site_step(Channels ch, bool fused)
 {
     double total = 0;
-    for (const auto& p : step_traffic(ch, fused))
+    for (const auto& p : step_traffic(ch, fused, Simulation::kTileHeight))
         total += p.total();
     return total;
 }

@@ -20,9 +20,10 @@ struct PhaseTraffic {
 };
 
 /// The passes of Simulation::step() on a fully wet canvas with evaporation: `fused`,
-/// the fast path's four (a fused pair reads what the first phase left in cache
-/// for free), else the plain path's seven, one per phase.
-std::vector<PhaseTraffic> step_traffic(Channels channels = {}, bool fused = true);
+/// the fast path's (a fused pair reads what the first phase left in cache for free;
+/// the last row of each tile, `tile_height` rows, gets its macroscopic update in a
+/// pass of its own), else the plain path's seven, one per phase.
+std::vector<PhaseTraffic> step_traffic(Channels channels = {}, bool fused = true, int tile_height = 8);
 /// Their sum: bytes per site per step.
 double bytes_per_site_step(Channels channels = {}, bool fused = true);
 

@@ -1,4 +1,6 @@
 #include "sim/fast/kernels.h"
+
+#include "common/error.h"
 #include "sim/math.h"
 
 #include <algorithm>
@@ -58,8 +60,11 @@ struct Window {
     }
 };
 
+/// `rho_rows`, if given: rho of rows y-1, y, y+1 indexed by x, for x0-1 <= x <= x0+n,
+/// 0 outside the canvas (outside counts as dry, as in the plain trace); then the
+/// block must be local (else t.local is false and nothing else is filled in).
 [[gnu::always_inline]] inline void trace_block(const State& st, const InkParams& p, int y, int x0, int n,
-                                               Traces& t)
+                                               Traces& t, const float* const* rho_rows = nullptr)
 {
     const int width = st.width(), height = st.height();
     const float* rho = st.rho.row(y) + x0;
@@ -90,16 +95,21 @@ struct Window {
         t.up[j] = dy == -1;
         t.mode[j] = !(rho[j] > 0.f) ? kKeep : !(rho_prev[j] > 0.f) ? kNewlyWet : kTraced;
     }
-    // The window reads x-1..x+1 and y-1..y+1: all inside the canvas, so every corner is.
-    t.local = !far && x0 >= 1 && x0 + n <= width - 1 && y >= 1 && y <= height - 2;
+    // The window reads x-1..x+1 and y-1..y+1: in the canvas, or padded as dry.
+    t.local = !far && (rho_rows || (x0 >= 1 && x0 + n <= width - 1 && y >= 1 && y <= height - 2));
+    if (rho_rows && !t.local)
+        return;
     if (t.local) {
-        const Window w{{st.rho.row(y - 1) + x0, st.rho.row(y) + x0, st.rho.row(y + 1) + x0}};
+        const Window w = rho_rows ? Window{{rho_rows[0] + x0, rho_rows[1] + x0, rho_rows[2] + x0}}
+                                  : Window{{st.rho.row(y - 1) + x0, st.rho.row(y) + x0, st.rho.row(y + 1) + x0}};
 #pragma GCC ivdep
         for (int j = 0; j < n; ++j) {
             const float tx = t.tx[j], ty = t.ty[j];
-            // |b - g| < 0.5 on both axes, for the corner g on either side (tx, ty are
-            // exact differences, so these are the plain trace's comparisons)
-            const int near_x[2] = {tx < 0.5f, tx > 0.5f}, near_y[2] = {ty < 0.5f, ty > 0.5f};
+            // |b - g| < 0.5 on both axes, for the corner g on either side: the plain
+            // trace's comparisons, term for term
+            const float gx = float(t.cx0[j]), gy = float(t.cy0[j]);
+            const int near_x[2] = {std::fabs(t.bx[j] - gx) < 0.5f, std::fabs(t.bx[j] - (gx + 1.f)) < 0.5f};
+            const int near_y[2] = {std::fabs(t.by[j] - gy) < 0.5f, std::fabs(t.by[j] - (gy + 1.f)) < 0.5f};
             float total = 0.f;
             int near_dry = 0;
             auto corner = [&](auto k_) {  // k as a constant: no control flow in the loop
@@ -207,6 +217,132 @@ void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile)
                 }
             }
         }
+    }
+}
+
+}  // namespace inkplay::sim::fast
+
+namespace inkplay::sim::fast {
+
+bool can_advect_in_place(const InkParams& p, bool periodic)
+{
+    // Stored velocities never exceed speedScale x the lattice clamp, so a back trace
+    // moves at most this far per axis; below one site (with a margin for rounding)
+    // every corner is a neighbour. (Defaults: 2.5 x 1.85 x 0.15 = 0.69.)
+    const double reach = double(p.pf_back_distribution) * double(p.speed_scale) * double(kMaxLatticeSpeed);
+    return !periodic && reach < 0.99;
+}
+
+namespace {
+
+/// Three rolling copies of the old (not yet advected) flow pigment rows y-1, y, y+1
+/// and of rho, over one tile row's active tiles and one site either side, 0 outside
+/// the canvas. Indexed by x (-1 <= x <= width).
+class OldRows {
+public:
+    OldRows(int width, int planes) : m_stride(size_t(width) + 2), m_planes(planes)
+    {
+        thread_local std::vector<float> buffer;  // kept between calls: no allocation per row
+        if (buffer.size() < 3 * size_t(planes) * m_stride)
+            buffer.resize(3 * size_t(planes) * m_stride);
+        m_data = buffer.data();
+    }
+    /// Row `offset` (-1, 0 or +1) from the row being advected; plane nc is rho.
+    float* row(int offset, int plane) const
+    {
+        return m_data + (size_t((m_base + offset + 4) % 3) * m_planes + plane) * m_stride + 1;
+    }
+    void advance() { m_base = (m_base + 1) % 3; }
+
+private:
+    size_t m_stride;
+    int m_planes;
+    int m_base = 0;
+    float* m_data;
+};
+
+}  // namespace
+
+INKPLAY_VECTOR_CLONES
+void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, std::vector<Plane>& edges)
+{
+    const int nc = st.channels.count();
+    const int width = st.width(), height = st.height();
+    const int y0 = row.tiles[0].y0, y1 = row.tiles[0].y1;
+    const bool even = row.ty % 2 == 0;
+    const int edge_row = 2 * (row.ty / 2);  // this (even) tile row's first row in `edges`; its last is next
+    // An even tile row runs first: it keeps its first and last rows as they were, for
+    // the odd tile rows next to it, which run after it has advected in place.
+    if (even)
+        for (const Tile& tile : row.tiles)
+            for (int c = 0; c < nc; ++c) {
+                std::copy(st.pf[c].row(y0) + tile.x0, st.pf[c].row(y0) + tile.x1, edges[c].row(edge_row) + tile.x0);
+                std::copy(st.pf[c].row(y1 - 1) + tile.x0, st.pf[c].row(y1 - 1) + tile.x1,
+                          edges[c].row(edge_row + 1) + tile.x0);
+            }
+    OldRows old(width, nc + 1);
+    // Old row yy into slot `offset`: from the planes, except the rows of an even tile
+    // row above or below this odd one whose tiles ran: from the copies they kept.
+    auto load = [&](int offset, int yy) {
+        const bool outside = yy < 0 || yy >= height;
+        const int other_ty = yy < y0 ? row.ty - 1 : yy >= y1 ? row.ty + 1 : row.ty;
+        const bool kept = !outside && !even && other_ty != row.ty;
+        const int kept_row = other_ty < row.ty ? 2 * (other_ty / 2) + 1 : 2 * (other_ty / 2);
+        for (const Tile& tile : row.tiles) {
+            const int a = std::max(tile.x0 - 1, 0), b = std::min(tile.x1 + 1, width);
+            for (int c = 0; c <= nc; ++c) {
+                float* out = old.row(offset, c);
+                out[tile.x0 - 1] = 0.f;  // outside the canvas, else overwritten below
+                out[tile.x1] = 0.f;
+                if (outside) {
+                    std::fill(out + a, out + b, 0.f);
+                    continue;
+                }
+                const float* from = c == nc ? st.rho.row(yy) : st.pf[c].row(yy);
+                std::copy(from + a, from + b, out + a);
+                if (kept && c < nc)
+                    for (int x = a; x < b; ++x)
+                        if (row.active_at(other_ty, x))
+                            out[x] = edges[c].row(kept_row)[x];
+            }
+        }
+    };
+    load(-1, y0 - 1);
+    load(0, y0);
+    Traces t;
+    for (int y = y0; y < y1; ++y) {
+        load(1, y + 1);
+        const float* rho_rows[3] = {old.row(-1, nc), old.row(0, nc), old.row(1, nc)};
+        for (const Tile& tile : row.tiles) {
+            for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
+                const int n = std::min(kBlock, tile.x1 - b0);
+                trace_block(st, p, y, b0, n, t, rho_rows);
+                if (!t.local)
+                    throw Error(ErrorKind::internal, "advection: a back trace reached beyond its neighbours");
+                for (int c = 0; c < nc; ++c) {
+                    const Window w{{old.row(-1, c) + b0, old.row(0, c) + b0, old.row(1, c) + b0}};
+                    blend_block(t, w.rows[1], st.pf[c].row(y) + b0, n,
+                                [&](int k, int j) { return w.corner(k, j, t.left[j], t.up[j]); });
+                }
+                for (int j = 0; j < n; ++j) {  // eq. 14 for the few sites wet for the first time
+                    if (t.mode[j] != kNewlyWet)
+                        continue;
+                    const int x = b0 + j;
+                    const float rho = st.rho.row(y)[x];
+                    for (int c = 0; c < nc; ++c) {
+                        float sum = 0.f;  // the pigment of the water that streamed in (f_0 brought none)
+                        for (int i = 1; i < d2q9::q; ++i) {
+                            const int sx = x - d2q9::ex[i], sy = y - d2q9::ey[i];
+                            if (sx >= 0 && sy >= 0 && sx < width && sy < height)
+                                sum += st.f[i].row(y)[x] * old.row(-d2q9::ey[i], c)[sx];
+                        }
+                        st.pf[c].row(y)[x] = clampf(sum / rho, 0.f, 1.f);
+                    }
+                }
+            }
+            fixture(st, st.pf, p, Tile{tile.x0, tile.x1, y, y + 1});
+        }
+        old.advance();
     }
 }
 

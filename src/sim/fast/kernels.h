@@ -12,6 +12,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <vector>
 
 namespace inkplay::sim::fast {
 
@@ -58,6 +59,24 @@ struct StreamedParts {
 StreamedParts streamed_parts(Tile tile);
 /// = sim::advect (the plain phase on a periodic canvas).
 void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
+
+/// The active tiles of one tile row, left to right, and where the others are.
+struct TileRow {
+    int ty = 0;
+    std::vector<Tile> tiles;
+    const std::uint8_t* active = nullptr;  ///< per tile, row-major
+    int tiles_x = 0, tile_width = 1;
+    bool active_at(int tile_row, int x) const { return active[tile_row * tiles_x + x / tile_width] != 0; }
+};
+/// Whether advection can run in place: on a closed canvas with back traces shorter
+/// than a site (pfBackDistribution x speedScale x the lattice speed limit < 1), so
+/// that only the old pigment of neighbours is needed.
+bool can_advect_in_place(const InkParams& p, bool periodic);
+/// = sim::advect then sim::fixture for a tile row, in place, without a second pf:
+/// old rows are copied as the row advances. Even tile rows run first (all in
+/// parallel), keeping their first and last rows in `edges` (nc planes of width x
+/// 2 ceil(tiles_y / 2) rows); odd tile rows after, reading those copies.
+void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, std::vector<Plane>& edges);
 /// = sim::fixture, on the flow pigment `pf` (the advected one, before it is swapped
 /// into the state).
 void fixture(State& st, std::vector<Plane>& pf, const InkParams& p, Tile tile);
