@@ -131,33 +131,50 @@ Result lbm_case(int w, int h, int threads, bool quick)
             phase(sim::Tile{0, w, r.begin(), r.end()}, books);
         });
     };
+    // The fast path's passes must see the same bands: fixed ones, whole rows of 16.
+    std::vector<sim::fast::TileRow> bands;
+    for (int y = 0; y < h; y += 16) {
+        sim::fast::TileRow band;
+        band.ty = y / 16;
+        band.tiles = {sim::Tile{0, w, y, std::min(h, y + 16)}};
+        band.index = {0};
+        bands.push_back(band);
+    }
+    auto for_each_band = [&](auto&& phase) {
+        tbb::parallel_for(size_t(0), bands.size(), [&](size_t b) {
+            sim::TileBooks books;
+            phase(bands[b], books);
+        });
+    };
     const double t = time_per_step([&] {
         if (g_reference) {  // the plain phases, one pass each
             rows([&](sim::Tile t, sim::TileBooks&) { sim::collide(st, p, t); });
             rows([&](sim::Tile t, sim::TileBooks& b) { sim::stream(st, p, scratch, t, b); });
             std::swap(st.f, scratch.f);
             rows([&](sim::Tile t, sim::TileBooks& b) { sim::macroscopic(st, p, t, b); });
-        } else {  // as the fast path runs them: streaming in place, macroscopic fused into it
-            rows([&](sim::Tile t, sim::TileBooks&) { sim::fast::collide(st, p, t); });
-            const auto lattice = sim::fast::streamed_lattice(st);
-            rows([&](sim::Tile t, sim::TileBooks& b) {  // a band is a whole tile row
-                sim::fast::stream_links(st, p, t, b);
-                sim::fast::macroscopic(st, lattice, p, sim::fast::streamed_parts(t).own, b);
-                sim::fast::macroscopic(st, lattice, p, sim::fast::streamed_parts(t).right, b);
+        } else {  // as the fast path runs them: one sweep per band, its last row apart
+            for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks&) {
+                sim::fast::collide(st, p, sim::fast::last_row(band.tiles[0]));
             });
-            rows([&](sim::Tile t, sim::TileBooks& b) {
-                sim::fast::macroscopic(st, lattice, p, sim::fast::streamed_parts(t).bottom, b);
+            const auto lattice = sim::fast::streamed_lattice(st);
+            for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
+                sim::fast::stream_band(st, p, lattice, band, &b);
+            });
+            for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
+                sim::fast::macroscopic(st, lattice, p, sim::fast::last_row(band.tiles[0]), b);
             });
             sim::fast::rename_streamed_planes(st);
         }
     }, quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
     double bytes = 0;
     for (const auto& phase : sim::step_traffic({}, false))
-        if (phase.phase == "collide" || (g_reference && (phase.phase == "stream" || phase.phase == "macroscopic")))
+        if (g_reference && (phase.phase == "collide" || phase.phase == "stream" || phase.phase == "macroscopic"))
             bytes += phase.total();
     for (const auto& phase : sim::step_traffic({}, true, 16))  // bands of 16 rows
-        if (!g_reference && (phase.phase == "stream+macroscopic" || phase.phase.rfind("macroscopic (", 0) == 0))
+        if (!g_reference && (phase.phase.rfind("collide+", 0) == 0 || phase.phase.rfind("macroscopic (", 0) == 0))
             bytes += phase.total();
+    if (!g_reference)  // the bands' last rows collided apart: rho, f read, f in place
+        bytes += (4.0 + 2 * sim::d2q9::q * 4.0) / 16;
     return make("lbm", w, h, threads, t, bytes);
 }
 

@@ -128,8 +128,11 @@ void Simulation::plan_step()
         fast::TileRow& row = m_rows[r];
         row.ty = m_active[m_active_rows[r].first] / m_tiles_x;
         row.tiles.clear();
-        for (int a = m_active_rows[r].first; a < m_active_rows[r].second; ++a)
+        row.index.clear();
+        for (int a = m_active_rows[r].first; a < m_active_rows[r].second; ++a) {
             row.tiles.push_back(m_tiles[m_active[a]]);
+            row.index.push_back(m_active[a]);
+        }
         row.active = m_tile_active.data();
         row.tiles_x = m_tiles_x;
         row.tile_width = m_tile_width;
@@ -234,15 +237,17 @@ void Simulation::fused_phases()
     // another on a tile while its planes are in cache. That is safe where no phase of
     // the pair reads, on a neighbouring tile, a plane the other writes: collide writes
     // only its own f, which blocking never reads; fixture only its own advected pf,
-    // px, h and rho_trim, which advection never reads. Streaming runs in place, link
-    // by link (fast/kernels.h), a tile row at a time; each site gets its macroscopic
-    // update as soon as every link into it has run: most in the same pass, the tiles'
-    // last rows in a short pass after. Same bits.
+    // px, h and rho_trim, which advection never reads. Collision, streaming (in place,
+    // link by link) and the macroscopic update sweep a tile row at a time, row by row
+    // (fast::stream_band); advection and fixture too, in place where they can
+    // (fast::advect_fixture_in_place). Same bits.
     State& st = m_state;
     const InkParams& p = m_params;
     for_tiles(m_active, [&](Tile tile, TileBooks&) {
         fast::blocking(st, p, tile);
-        fast::collide(st, p, tile);
+        // The rest of the tile collides as it streams (fast::stream_band); its last
+        // row now, before the tile row below streams into it.
+        fast::collide(st, p, st.periodic ? tile : fast::last_row(tile));
     });
     stream_in_place();
     check_divergence();
@@ -271,31 +276,15 @@ void Simulation::stream_in_place()
     State& st = m_state;
     const InkParams& p = m_params;
     const std::array<Plane*, d2q9::q> lattice = fast::streamed_lattice(st);
-    if (st.periodic) {  // links wrap around into parts already updated: all links first
+    if (st.periodic) {  // links wrap around into rows already updated: all links first
         for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::stream_links(st, p, tile, books); });
         for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::macroscopic(st, lattice, p, tile, books); });
         fast::rename_streamed_planes(st);
         return;
     }
-    // A tile row from left to right: after a tile's links its own part is final, and
-    // the last column of the tile before it (still in cache) too.
-    parallel_for_index(m_active_rows.size(), [&](size_t r) {
-        const auto [first, last] = m_active_rows[r];
-        for (int a = first; a < last; ++a) {
-            const int t = m_active[a];
-            fast::stream_links(st, p, m_tiles[t], m_books[t]);
-            fast::macroscopic(st, lattice, p, fast::streamed_parts(m_tiles[t]).own, m_books[t]);
-            if (a > first)
-                fast::macroscopic(st, lattice, p, fast::streamed_parts(m_tiles[m_active[a - 1]]).right,
-                                  m_books[m_active[a - 1]]);
-        }
-        fast::macroscopic(st, lattice, p, fast::streamed_parts(m_tiles[m_active[last - 1]]).right,
-                          m_books[m_active[last - 1]]);
-    });
+    parallel_for_index(m_rows.size(), [&](size_t r) { fast::stream_band(st, p, lattice, m_rows[r], m_books.data()); });
     // The last rows, once the tile row below has streamed.
-    for_tiles(m_active, [&](Tile tile, TileBooks& books) {
-        fast::macroscopic(st, lattice, p, fast::streamed_parts(tile).bottom, books);
-    });
+    for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::macroscopic(st, lattice, p, fast::last_row(tile), books); });
     fast::rename_streamed_planes(st);
 }
 

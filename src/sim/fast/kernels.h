@@ -25,6 +25,16 @@ namespace inkplay::sim::fast {
     return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & m) | (std::bit_cast<std::uint32_t>(b) & ~m));
 }
 
+/// The active tiles of one tile row, left to right, and where the others are.
+struct TileRow {
+    int ty = 0;
+    std::vector<Tile> tiles;
+    std::vector<int> index;  ///< the tiles' indices (for their books)
+    const std::uint8_t* active = nullptr;  ///< per tile, row-major
+    int tiles_x = 0, tile_width = 1;
+    bool active_at(int tile_row, int x) const { return active[tile_row * tiles_x + x / tile_width] != 0; }
+};
+
 /// = sim::blocking.
 void blocking(State& st, const InkParams& p, Tile tile);
 /// = sim::collide.
@@ -48,26 +58,20 @@ inline constexpr int kOwnedDirections[4] = {2, 3, 6, 7};  ///< e = (1,0), (0,1),
 void stream_links(State& st, const InkParams& p, Tile tile, TileBooks& books);
 std::array<Plane*, d2q9::q> streamed_lattice(State& st);
 void rename_streamed_planes(State& st);
-/// A tile's sites by the links that stream into them: `own` only from the tile's own
-/// links and those of the tile to its left on the same tile row; `right` (its last
-/// column) also from the tile to its right; `bottom` (its last row) also from the
-/// tile row below. A part's streamed values are final once those tiles have run
-/// stream_links() (a dry tile that does not run sends nothing).
-struct StreamedParts {
-    Tile own, right, bottom;
-};
-StreamedParts streamed_parts(Tile tile);
+/// Collision, streaming and the macroscopic update of one tile row (= sim::collide,
+/// sim::stream, sim::macroscopic) row by row in one sweep, while the rows are in
+/// cache: collide row y, stream its links (which reach row y-1), then update row
+/// y-1, whose links are all done. Two rows of each tile are left to other passes:
+/// its last row must be collided before the tile row below streams into it (the
+/// caller does that with the blocking pass) and gets its macroscopic update once
+/// the tile row below has streamed (last_row()). `books` is indexed by tile index.
+void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice, const TileRow& row,
+                 TileBooks* books);
+/// The last row of a tile.
+inline Tile last_row(Tile tile) { return {tile.x0, tile.x1, tile.y1 - 1, tile.y1}; }
 /// = sim::advect (the plain phase on a periodic canvas).
 void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
 
-/// The active tiles of one tile row, left to right, and where the others are.
-struct TileRow {
-    int ty = 0;
-    std::vector<Tile> tiles;
-    const std::uint8_t* active = nullptr;  ///< per tile, row-major
-    int tiles_x = 0, tile_width = 1;
-    bool active_at(int tile_row, int x) const { return active[tile_row * tiles_x + x / tile_width] != 0; }
-};
 /// Whether advection can run in place: on a closed canvas with back traces shorter
 /// than a site (pfBackDistribution x speedScale x the lattice speed limit < 1), so
 /// that only the old pigment of neighbours is needed.

@@ -110,15 +110,23 @@ void rename_streamed_planes(State& st)
         std::swap(st.f[i], st.f[d2q9::opposite[i]]);
 }
 
-StreamedParts streamed_parts(Tile tile)
+void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice, const TileRow& row,
+                 TileBooks* books)
 {
-    // A site x receives f_opp(x) from the link to x + e_i, i owned, which belongs to
-    // the tile of x + e_i: e_i = (1, 0) and (1, 1) leave the tile from its right
-    // column, (0, 1), (1, 1) and (-1, 1) from its bottom row. (-1, 1) also leaves
-    // from the left column, into the tile to the left on the same tile row.
-    const int last_row = std::max(tile.y1 - 1, tile.y0), right = std::max(tile.x1 - 1, tile.x0);
-    return {Tile{tile.x0, right, tile.y0, last_row}, Tile{right, tile.x1, tile.y0, last_row},
-            Tile{tile.x0, tile.x1, last_row, tile.y1}};
+    const int y0 = row.tiles[0].y0, y1 = row.tiles[0].y1;
+    for (int y = y0; y < y1; ++y) {
+        for (size_t k = 0; k < row.tiles.size(); ++k) {
+            const Tile segment{row.tiles[k].x0, row.tiles[k].x1, y, y + 1};
+            if (y < y1 - 1)  // (the last row was collided before any tile row streamed)
+                fast::collide(st, p, segment);
+            fast::stream_links(st, p, segment, books[row.index[k]]);
+        }
+        // Row y-1 has had every link into it: its own, row y's (just now), and those
+        // of the tiles to its right.
+        if (y > y0)
+            for (size_t k = 0; k < row.tiles.size(); ++k)
+                fast::macroscopic(st, lattice, p, Tile{row.tiles[k].x0, row.tiles[k].x1, y - 1, y}, books[row.index[k]]);
+    }
 }
 
 }  // namespace inkplay::sim::fast
