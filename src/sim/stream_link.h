@@ -1,7 +1,8 @@
 #pragma once
 /// \file stream_link.h
 /// The arithmetic of streaming (eq. 9) shared by the plain pull (stream.cpp) and the
-/// fast in-place link pass (fast/stream.cpp), so that both give the same bits.
+/// fast in-place link pass (fast/stream.cpp), so that both give the same bits; and
+/// the fixed-order sum the books of the row kernels use.
 
 #include "sim/math.h"
 
@@ -21,18 +22,30 @@ namespace inkplay::sim {
     return (bounced - loss) + (1.f - kbar) * f_from;
 }
 
-/// A row's losses in a fixed order (four interleaved partial sums, then added
-/// left to right): deterministic, and four additions in flight instead of one.
+/// sum(term(j)) for j < n in a fixed order: sixteen interleaved partial sums (site j
+/// into sum j mod 16), then added left to right. Deterministic on every machine
+/// (the order is the code's, not the vector width's), and sixteen additions in
+/// flight, in two vectors, instead of one chain of dependent additions.
+template <typename Term> [[gnu::always_inline]] inline double ordered_sum(int n, Term&& term)
+{
+    constexpr int k = 16;
+    double part[k] = {};
+    int j = 0;
+    for (; j + k <= n; j += k)
+        for (int i = 0; i < k; ++i)
+            part[i] += term(j + i);
+    for (; j < n; ++j)
+        part[j % k] += term(j);
+    double total = 0;
+    for (int i = 0; i < k; ++i)
+        total += part[i];
+    return total;
+}
+
+/// A row's losses, in ordered_sum's order.
 [[gnu::always_inline]] inline double row_sum(const float* v, int n)
 {
-    double part[4] = {0, 0, 0, 0};
-    int x = 0;
-    for (; x + 4 <= n; x += 4)
-        for (int k = 0; k < 4; ++k)
-            part[k] += double(v[x + k]);
-    for (; x < n; ++x)
-        part[x & 3] += double(v[x]);
-    return ((part[0] + part[1]) + part[2]) + part[3];
+    return ordered_sum(n, [v](int j) { return double(v[j]); });
 }
 
 }  // namespace inkplay::sim

@@ -43,7 +43,9 @@ void collide(State& st, const InkParams& p, Tile tile);
 void seep(State& st, const InkParams& p, Tile tile, TileBooks& books);
 /// = sim::macroscopic on the distributions f[i] (the streamed lattice wherever it is:
 /// streamed_lattice()). The books: the tile's first bad site in row-major order
-/// whatever order its parts come in, the evaporation summed in site order per call.
+/// whatever order its parts come in, the evaporation summed per row in ordered_sum's
+/// order (stream_link.h; the plain phase adds site by site: the books may differ in
+/// the last bits, the state does not).
 void macroscopic(State& st, const std::array<Plane*, d2q9::q>& f, const InkParams& p, Tile tile, TileBooks& books);
 
 /// Streaming in place (the values of sim::stream, without its second lattice).

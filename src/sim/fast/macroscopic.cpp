@@ -1,5 +1,6 @@
 #include "sim/fast/kernels.h"
 #include "sim/math.h"
+#include "sim/stream_link.h"
 
 #include <algorithm>
 #include <cmath>
@@ -80,13 +81,18 @@ void macroscopic(State& st, const std::array<Plane*, d2q9::q>& lattice, const In
             const int n = std::min(kBlock, tile.x1 - b0);
             macroscopic_block(f, st.rho.row(y), st.ux.row(y), st.uy.row(y), b0, n, p, notes, water,
                               std::make_integer_sequence<int, d2q9::q>());
-            for (int j = 0; j < n; ++j) {  // in site order: the guard's first site, the books' sum
+            int any_bad = 0;
+            for (int j = 0; j < n; ++j)
+                any_bad |= notes.bad[j];
+            for (int j = 0; j < n && any_bad; ++j) {  // in site order: the guard's first site
                 const Divergence& d = books.divergence;
                 if (notes.bad[j] && (!d.found || y < d.y || (y == d.y && b0 + j < d.x)))
                     books.divergence = {true, b0 + j, y, notes.before[j], notes.speed[j]};
-                if (notes.evaporates[j])
-                    evaporated += double(notes.before[j]) - double(notes.after[j]);
             }
+            evaporated += ordered_sum(n, [&](int j) {
+                const double gone = double(notes.before[j]) - double(notes.after[j]);
+                return notes.evaporates[j] ? gone : 0.0;
+            });
         }
         books.surface += evaporated;
         books.water |= water != 0;
