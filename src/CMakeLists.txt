@@ -5,7 +5,7 @@ target_include_directories(inkplay_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # sim/: the ink model. Standard library and TBB only.
 add_library(inkplay_sim STATIC
-  sim/state.cpp sim/stamp.cpp sim/paper.cpp sim/simulation.cpp sim/render.cpp
+  sim/plane.cpp sim/state.cpp sim/stamp.cpp sim/paper.cpp sim/simulation.cpp sim/render.cpp
   sim/deposit.cpp sim/seep.cpp sim/blocking.cpp sim/collide.cpp sim/stream.cpp
   sim/macroscopic.cpp sim/advect.cpp sim/fixture.cpp sim/traffic.cpp sim/parallel.cpp
   sim/fast/blocking.cpp sim/fast/collide.cpp sim/fast/seep.cpp sim/fast/stream.cpp sim/fast/macroscopic.cpp sim/fast/advect.cpp sim/fast/fixture.cpp)
@@ -29,7 +29,7 @@ add_library(inkplay_color STATIC color/color_pipeline.cpp)
 target_link_libraries(inkplay_color PUBLIC inkplay_sim PkgConfig::OCIO)
 
 # io/: OpenImageIO: sequences, frames in and out, textures.
-add_library(inkplay_io STATIC io/sequence.cpp io/exr_header_check.cpp io/frame_reader.cpp io/frame_writer.cpp io/textures.cpp
+add_library(inkplay_io STATIC io/sequence.cpp io/exr_header_check.cpp io/frame_reader.cpp io/frame_writer.cpp io/half_pixels.cpp io/textures.cpp
   io/checkpoint.cpp)
 target_link_libraries(inkplay_io PUBLIC inkplay_sim OpenImageIO::OpenImageIO)
 

@@ -14,6 +14,7 @@
 #include <OpenImageIO/sysutil.h>
 
 #include <cstdio>
+#include <malloc.h>
 #include <memory>
 
 #include <tbb/global_control.h>
@@ -123,6 +124,12 @@ int run(int argc, const char** argv)
 
 int main(int argc, const char** argv)
 {
+    // Every frame allocates and frees the same large buffers (pixels, stamp, render).
+    // glibc would give each back to the kernel (munmap, heap trim) and fault it in
+    // again, zero page by zero page, next frame: a third of a frame's time at HD.
+    // Keep freed memory in the heap for the next frame instead.
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum: planes up to 32 MB from the heap
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     try {
         return run(argc, argv);
     } catch (const Error& e) {

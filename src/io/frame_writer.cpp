@@ -1,5 +1,7 @@
 #include "io/frame_writer.h"
 
+#include "io/half_pixels.h"
+
 #include "common/error.h"
 
 #include <OpenImageIO/filesystem.h>
@@ -149,6 +151,13 @@ void write_frame_atomic(const std::string& path, const std::vector<OutputChannel
             for (int x = 0; x < w; ++x)
                 pixels[((size_t)y * w + x) * nch + c] = row[x];
         }
+    // Half files: converted here, vectorised, and handed over as they are stored.
+    std::vector<std::uint16_t> halves;
+    if (spec.format == OIIO::TypeDesc::HALF) {
+        halves.resize(pixels.size());
+        floats_to_halves(pixels.data(), halves.data(), pixels.size());
+        std::vector<float>().swap(pixels);
+    }
 
     const std::string tmp = temp_name_for(path);
     auto fail = [&](const std::string& why) {
@@ -162,7 +171,8 @@ void write_frame_atomic(const std::string& path, const std::vector<OutputChannel
         const std::string why = out->geterror();
         fail(why.empty() ? std::strerror(errno) : why);
     }
-    const bool wrote = out->write_image(OIIO::TypeFloat, pixels.data());
+    const bool wrote = halves.empty() ? out->write_image(OIIO::TypeFloat, pixels.data())
+                                      : out->write_image(OIIO::TypeHalf, halves.data());
     std::string why = out->geterror();
     const bool closed = out->close();
     if (why.empty())

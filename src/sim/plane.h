@@ -12,6 +12,11 @@
 
 namespace inkplay::sim {
 
+/// `bytes` aligned to `alignment`, released with std::free; planes of 2 MB and more
+/// on transparent huge pages where the kernel offers them (madvise mode): a fault
+/// per 2 MB instead of per 4 KB on first touch. Throws std::bad_alloc.
+void* allocate_plane_memory(size_t bytes, size_t alignment);
+
 template <typename T> class PlaneT {
 public:
     static constexpr size_t alignment = 64;
@@ -51,10 +56,7 @@ public:
         m_stride = (size_t(width) + per_row - 1) / per_row * per_row;
         m_data.reset();
         if (width > 0 && height > 0) {
-            void* p = std::aligned_alloc(alignment, bytes());
-            if (!p)
-                throw std::bad_alloc();
-            m_data.reset(static_cast<T*>(p));
+            m_data.reset(static_cast<T*>(allocate_plane_memory(bytes(), alignment)));
         }
     }
     void fill(T value)

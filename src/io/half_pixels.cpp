@@ -1,0 +1,19 @@
+#include "io/half_pixels.h"
+
+#include "sim/vector_clones.h"
+
+#include <bit>
+
+namespace inkplay::io {
+
+INKPLAY_VECTOR_CLONES
+void floats_to_halves(const float* in, std::uint16_t* out, size_t n)
+{
+    // GCC's _Float16: IEEE binary16 with round-to-nearest-even conversion; one
+    // vcvtps2ph per vector with F16C (the x86-64-v3 and v4 versions), libgcc's
+    // correctly rounded software conversion otherwise.
+    for (size_t i = 0; i < n; ++i)
+        out[i] = std::bit_cast<std::uint16_t>(static_cast<_Float16>(in[i]));
+}
+
+}  // namespace inkplay::io
