@@ -38,6 +38,19 @@ template <typename F> [[gnu::always_inline]] inline void each_neighbour(F&& f)
     const float* h = st.h.row(y);
     float* kappa = st.kappa.row(y);
     std::uint8_t* pinned = st.pinned.row(y);
+    // Only a dry site can pin: where the whole row segment is wet (the body of a
+    // stroke) eq. 10's kappa is all there is to compute.
+    int dry = 0;
+    for (int x = x0; x < x1; ++x)
+        dry |= !(rho[x] > 0.f);
+    if (!dry) {
+#pragma GCC ivdep
+        for (int x = x0; x < x1; ++x) {
+            pinned[x] = 0;
+            kappa[x] = k0 + k1 * G[x] + k2 * A[x] + k3 * g[x] + k4 * h[x];
+        }
+        return;
+    }
 #pragma GCC ivdep
     for (int x = x0; x < x1; ++x) {
         // Neighbour i of eq. 13 is (x + ex[i], y + ey[i]); i = 1 .. 8 in lattice order,
