@@ -173,6 +173,31 @@ template <typename Corner>
     }
 }
 
+/// Eq. 14 for the few sites of a block wet for the first time: the pigment of the
+/// water that streamed in, weighted by its distributions (f_0 brought none).
+/// `before(c, sx, sy)`: constituent c at a neighbour before advection; `out(c)`: the
+/// row of c that advection writes.
+template <typename Before, typename Out>
+void newly_wet(const State& st, const Traces& t, int y, int b0, int n, Before&& before, Out&& out)
+{
+    const int nc = st.channels.count(), width = st.width(), height = st.height();
+    for (int j = 0; j < n; ++j) {
+        if (t.mode[j] != kNewlyWet)
+            continue;
+        const int x = b0 + j;
+        const float rho = st.rho.row(y)[x];
+        for (int c = 0; c < nc; ++c) {
+            float sum = 0.f;
+            for (int i = 1; i < d2q9::q; ++i) {
+                const int sx = x - d2q9::ex[i], sy = y - d2q9::ey[i];
+                if (sx >= 0 && sy >= 0 && sx < width && sy < height)
+                    sum += st.f[i].row(y)[x] * before(c, sx, sy);
+            }
+            out(c)[x] = clampf(sum / rho, 0.f, 1.f);
+        }
+    }
+}
+
 }  // namespace
 
 INKPLAY_VECTOR_CLONES
@@ -183,7 +208,6 @@ void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile)
         return;
     }
     const int nc = st.channels.count();
-    const int width = st.width(), height = st.height();
     Traces t;
     for (int y = tile.y0; y < tile.y1; ++y) {
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
@@ -201,21 +225,8 @@ void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile)
                     blend_block(t, own_row, out, n, [&](int k, int j) { return base[t.offset[k][j]]; });
                 }
             }
-            for (int j = 0; j < n; ++j) {  // eq. 14 for the few sites wet for the first time
-                if (t.mode[j] != kNewlyWet)
-                    continue;
-                const int x = b0 + j;
-                const float rho = st.rho.row(y)[x];
-                for (int c = 0; c < nc; ++c) {
-                    float sum = 0.f;  // the pigment of the water that streamed in (f_0 brought none)
-                    for (int i = 1; i < d2q9::q; ++i) {
-                        const int sx = x - d2q9::ex[i], sy = y - d2q9::ey[i];
-                        if (sx >= 0 && sy >= 0 && sx < width && sy < height)
-                            sum += st.f[i].row(y)[x] * st.pf[c].row(sy)[sx];
-                    }
-                    scratch.pf[c].row(y)[x] = clampf(sum / rho, 0.f, 1.f);
-                }
-            }
+            newly_wet(st, t, y, b0, n, [&](int c, int sx, int sy) { return st.pf[c].row(sy)[sx]; },
+                      [&](int c) { return scratch.pf[c].row(y); });
         }
     }
 }
@@ -324,21 +335,8 @@ void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, 
                     blend_block(t, w.rows[1], st.pf[c].row(y) + b0, n,
                                 [&](int k, int j) { return w.corner(k, j, t.left[j], t.up[j]); });
                 }
-                for (int j = 0; j < n; ++j) {  // eq. 14 for the few sites wet for the first time
-                    if (t.mode[j] != kNewlyWet)
-                        continue;
-                    const int x = b0 + j;
-                    const float rho = st.rho.row(y)[x];
-                    for (int c = 0; c < nc; ++c) {
-                        float sum = 0.f;  // the pigment of the water that streamed in (f_0 brought none)
-                        for (int i = 1; i < d2q9::q; ++i) {
-                            const int sx = x - d2q9::ex[i], sy = y - d2q9::ey[i];
-                            if (sx >= 0 && sy >= 0 && sx < width && sy < height)
-                                sum += st.f[i].row(y)[x] * old.row(-d2q9::ey[i], c)[sx];
-                        }
-                        st.pf[c].row(y)[x] = clampf(sum / rho, 0.f, 1.f);
-                    }
-                }
+                newly_wet(st, t, y, b0, n, [&](int c, int sx, int sy) { return old.row(sy - y, c)[sx]; },
+                          [&](int c) { return st.pf[c].row(y); });
             }
             fixture(st, st.pf, p, Tile{tile.x0, tile.x1, y, y + 1});
         }
