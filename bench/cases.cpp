@@ -123,7 +123,8 @@ Result lbm_case(int w, int h, int threads, bool quick)
     st.kappa.fill(0.f);
     st.pinned.fill(0);
     sim::Scratch scratch;  // the plain pull's second lattice
-    scratch.reset(w, h, st.channels, g_reference);
+    if (g_reference)
+        scratch.need_lattice(w, h);
     const sim::InkParams p = sim.params();
     auto rows = [&](auto&& phase) {  // bands of 16 rows, as the tile scheduler cuts them
         tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& r) {

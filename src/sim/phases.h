@@ -27,7 +27,8 @@ struct Tile {
 struct Scratch {
     std::array<Plane, d2q9::q> f;
     std::vector<Plane> pf;
-    void reset(int width, int height, Channels channels, bool lattice = true, bool pigment = true);
+    void need_lattice(int width, int height);                    ///< allocates f, once
+    void need_pigment(int width, int height, Channels channels);  ///< allocates pf, once
 };
 
 /// A site where the numbers left the model's domain (the guard of macroscopic()).

@@ -11,12 +11,16 @@
 
 namespace inkplay::sim {
 
-void Scratch::reset(int width, int height, Channels channels, bool lattice, bool pigment)
+void Scratch::need_lattice(int width, int height)
 {
-    for (auto& fi : f)
-        fi.reset(lattice ? width : 0, lattice ? height : 0);
-    pf.clear();
-    if (pigment)
+    if (f[0].empty())
+        for (auto& fi : f)
+            fi.reset(width, height);
+}
+
+void Scratch::need_pigment(int width, int height, Channels channels)
+{
+    if (pf.empty())
         for (int c = 0; c < channels.count(); ++c)
             pf.emplace_back(width, height);
 }
@@ -29,23 +33,14 @@ Simulation::Simulation(int width, int height, const InkParams& params, Channels 
 Simulation::Simulation(State state, const InkParams& params)
     : m_state(std::move(state)), m_params(params)
 {
-    m_scratch.reset(m_state.width(), m_state.height(), m_state.channels, false, false);
     set_tiling(kTileWidth, kTileHeight);
 }
 
 void Simulation::set_reference_path(bool reference)
 {
     m_reference = reference;
-    if (reference && m_scratch.f[0].empty())  // the plain pull streams into a second lattice
-        for (auto& fi : m_scratch.f)
-            fi.reset(m_state.width(), m_state.height());
-}
-
-void Simulation::need_pigment_scratch()
-{
-    if (m_scratch.pf.empty())
-        for (int c = 0; c < m_state.channels.count(); ++c)
-            m_scratch.pf.emplace_back(m_state.width(), m_state.height());
+    if (reference)  // the plain pull streams into a second lattice
+        m_scratch.need_lattice(m_state.width(), m_state.height());
 }
 
 void Simulation::set_tiling(int tile_width, int tile_height, bool skip_dry)
@@ -114,28 +109,20 @@ void Simulation::plan_step()
         m_active = m_all;
     else
         find_active_tiles();
-    m_active_rows.clear();
-    for (size_t a = 0; a < m_active.size(); ++a)
-        if (a == 0 || m_active[a] / m_tiles_x != m_active[a - 1] / m_tiles_x)
-            m_active_rows.push_back({int(a), int(a) + 1});
-        else
-            m_active_rows.back().second = int(a) + 1;
     m_tile_active.assign(m_tiles.size(), 0);
     for (int t : m_active)
         m_tile_active[t] = 1;
-    m_rows.resize(m_active_rows.size());
-    for (size_t r = 0; r < m_active_rows.size(); ++r) {
-        fast::TileRow& row = m_rows[r];
-        row.ty = m_active[m_active_rows[r].first] / m_tiles_x;
-        row.tiles.clear();
-        row.index.clear();
-        for (int a = m_active_rows[r].first; a < m_active_rows[r].second; ++a) {
-            row.tiles.push_back(m_tiles[m_active[a]]);
-            row.index.push_back(m_active[a]);
+    m_rows.clear();  // m_active is in tile order: a new tile row starts a new entry
+    for (int t : m_active) {
+        if (m_rows.empty() || m_rows.back().ty != t / m_tiles_x) {
+            fast::TileRow& row = m_rows.emplace_back();
+            row.ty = t / m_tiles_x;
+            row.active = m_tile_active.data();
+            row.tiles_x = m_tiles_x;
+            row.tile_width = m_tile_width;
         }
-        row.active = m_tile_active.data();
-        row.tiles_x = m_tiles_x;
-        row.tile_width = m_tile_width;
+        m_rows.back().tiles.push_back(m_tiles[t]);
+        m_rows.back().index.push_back(t);
     }
 }
 
@@ -225,7 +212,7 @@ void Simulation::reference_phases()
     std::swap(st.f, m_scratch.f);
     for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, tile, books); });
     check_divergence();
-    need_pigment_scratch();
+    m_scratch.need_pigment(m_state.width(), m_state.height(), m_state.channels);
     for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
     std::swap(st.pf, m_scratch.pf);
     for_tiles(m_active, [&](Tile tile, TileBooks&) { fixture(st, p, tile); });
@@ -263,7 +250,7 @@ void Simulation::fused_phases()
         }
         return;
     }
-    need_pigment_scratch();
+    m_scratch.need_pigment(m_state.width(), m_state.height(), m_state.channels);
     for_tiles(m_active, [&](Tile tile, TileBooks&) {
         fast::advect(st, p, m_scratch, tile);
         fast::fixture(st, m_scratch.pf, p, tile);

@@ -76,7 +76,6 @@ public:
 private:
     template <typename Phase> void for_tiles(const std::vector<int>& tiles, Phase&& phase);
     void plan_step();
-    void need_pigment_scratch();  ///< allocates the second pf the plain advection writes
     void stream_in_place();  ///< the fast path's streaming and macroscopic update
     void find_active_tiles();  ///< m_active: the tiles with water in or next to them
     void scan_for_water();
@@ -99,10 +98,8 @@ private:
     std::vector<TileBooks> m_books;
     std::vector<std::uint8_t> m_water_now, m_water_before;  ///< per tile, end of the last two steps
     std::vector<int> m_active, m_all;
-    /// m_active cut into tile rows: [first, last) ranges of it, each one tile row.
-    std::vector<std::pair<int, int>> m_active_rows;
     std::vector<std::uint8_t> m_tile_active;  ///< 1 for the tiles in m_active
-    std::vector<fast::TileRow> m_rows;        ///< m_active_rows as the in-place advection takes them
+    std::vector<fast::TileRow> m_rows;        ///< m_active cut into tile rows (stream_band, in-place advection)
     std::vector<const fast::TileRow*> m_rows_now;
     std::vector<Plane> m_row_edges;  ///< fast::advect_fixture_in_place's copies
     int m_tile_width = 1;
