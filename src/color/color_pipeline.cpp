@@ -4,11 +4,18 @@
 
 #include <OpenColorIO/OpenColorIO.h>
 
+#include "sim/parallel.h"
+
+#include <algorithm>
 #include <cstdlib>
 
 namespace OCIO = OCIO_NAMESPACE;
 
 namespace inkplay::color {
+
+namespace {
+constexpr int kRowsPerBand = 32;
+}
 
 std::string resolve_config_path(const std::string& explicit_path, const std::string& shipped_path)
 {
@@ -73,10 +80,18 @@ void ColorPipeline::convert(std::array<sim::Plane*, 3> rgb, const std::string& f
         if (processor->isNoOp())
             return;
         auto cpu = processor->getDefaultCPUProcessor();
-        sim::Plane& r = *rgb[0];
-        OCIO::PlanarImageDesc desc(r.row(0), rgb[1]->row(0), rgb[2]->row(0), nullptr, r.width(), r.height(),
-                                   OCIO::BIT_DEPTH_F32, sizeof(float), ptrdiff_t(r.stride() * sizeof(float)));
-        cpu->apply(desc);
+        // Bands of rows on the worker threads: every OCIO op is per pixel, so the
+        // bands give the same values as one call (OCIO's apply is thread safe); the
+        // transfer functions cost a powf per value, a frame's largest I/O cost.
+        const int width = rgb[0]->width(), height = rgb[0]->height();
+        const int bands = (height + kRowsPerBand - 1) / kRowsPerBand;
+        const ptrdiff_t stride = ptrdiff_t(rgb[0]->stride() * sizeof(float));
+        sim::parallel_for_index(size_t(bands), [&](size_t band) {
+            const int y0 = int(band) * kRowsPerBand, rows = std::min(kRowsPerBand, height - y0);
+            OCIO::PlanarImageDesc desc(rgb[0]->row(y0), rgb[1]->row(y0), rgb[2]->row(y0), nullptr, width, rows,
+                                       OCIO::BIT_DEPTH_F32, sizeof(float), stride);
+            cpu->apply(desc);
+        });
     } catch (const OCIO::Exception& e) {
         throw Error(ErrorKind::config, "OCIO conversion " + from + " -> " + to + ": " + e.what());
     }

@@ -8,7 +8,10 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
+#include <utility>
 #include <vector>
 
 namespace inkplay::io {
@@ -54,32 +57,60 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, int part
     return in;
 }
 
-/// All channels as float, placed in the display window (zero outside the data window).
-std::vector<float> read_display_window(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, const std::string& path)
+/// Rows read per call: whole line blocks of the common EXR compressions (16 for zip,
+/// 32 for piz and dwaa) and few enough that the band stays in cache, so a frame is never
+/// held interleaved in memory as a whole.
+constexpr int kBandRows = 64;
+
+/// Reads the data window band by band (all channels, as float) and hands every row that
+/// lies in the display window to `take(display_y, display_x, pixels, count)`: `count`
+/// interleaved pixels starting at display column `display_x`. Display pixels outside
+/// the data window are never handed over; every value handed over is checked finite.
+template <typename TakeRow>
+void read_display_rows(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, const std::string& path, TakeRow&& take)
 {
     const int nch = spec.nchannels;
-    std::vector<float> data((size_t)spec.width * spec.height * nch);
-    if (!in.read_image(in.current_subimage(), 0, 0, nch, OIIO::TypeFloat, data.data()) || in.has_error()) {
-        std::string why = in.geterror();
-        corrupt(path, why.empty() ? "truncated or corrupt pixel data" : why);
-    }
-    if (spec.x == spec.full_x && spec.y == spec.full_y && spec.width == spec.full_width
-        && spec.height == spec.full_height)
-        return data;
-    std::vector<float> full((size_t)spec.full_width * spec.full_height * nch, 0.f);
-    for (int y = 0; y < spec.height; ++y) {
-        const int fy = spec.y + y - spec.full_y;
-        if (fy < 0 || fy >= spec.full_height)
-            continue;
-        for (int x = 0; x < spec.width; ++x) {
-            const int fx = spec.x + x - spec.full_x;
-            if (fx < 0 || fx >= spec.full_width)
-                continue;
-            for (int c = 0; c < nch; ++c)
-                full[((size_t)fy * spec.full_width + fx) * nch + c] = data[((size_t)y * spec.width + x) * nch + c];
+    const int x0 = std::max(spec.x, spec.full_x), x1 = std::min(spec.x + spec.width, spec.full_x + spec.full_width);
+    const int y0 = std::max(spec.y, spec.full_y), y1 = std::min(spec.y + spec.height, spec.full_y + spec.full_height);
+    if (x0 >= x1 || y0 >= y1)
+        return;
+    // Tiled files are read in whole rows of tiles, which start at the data window's top.
+    const int band_rows = spec.tile_height > 0 ? (kBandRows + spec.tile_height - 1) / spec.tile_height * spec.tile_height
+                                               : kBandRows;
+    const int first = spec.tile_height > 0 ? spec.y + (y0 - spec.y) / band_rows * band_rows : y0;
+    std::unique_ptr<float[]> band(new float[size_t(spec.width) * nch * band_rows]);
+    for (int yb = first; yb < y1; yb += band_rows) {
+        const int ye = std::min(yb + band_rows, spec.y + spec.height);
+        const int sub = in.current_subimage();
+        const bool read = spec.tile_height > 0
+                              ? in.read_tiles(sub, 0, spec.x, spec.x + spec.width, yb, ye, spec.z, spec.z + 1, 0, nch,
+                                              OIIO::TypeFloat, band.get())
+                              : in.read_scanlines(sub, 0, yb, ye, spec.z, 0, nch, OIIO::TypeFloat, band.get());
+        if (!read || in.has_error()) {
+            std::string why = in.geterror();
+            corrupt(path, why.empty() ? "truncated or corrupt pixel data" : why);
+        }
+        for (int y = std::max(yb, y0); y < std::min(ye, y1); ++y) {
+            const float* row = band.get() + (size_t(y - yb) * spec.width + (x0 - spec.x)) * nch;
+            const size_t values = size_t(x1 - x0) * nch;
+            for (size_t i = 0; i < values; ++i)
+                if (!std::isfinite(row[i]))
+                    corrupt(path, format("pixel ({}, {}) channel {} is {}", x0 - spec.full_x + int(i / nch),
+                                         y - spec.full_y, spec.channel_name(int(i % nch)), row[i]));
+            take(y - spec.full_y, x0 - spec.full_x, row, x1 - x0);
         }
     }
-    return full;
+}
+
+/// Display-window planes, zero where the data window does not reach: filled by
+/// read_display_rows, so zeroed first only when it will not cover them.
+sim::Plane display_plane(const OIIO::ImageSpec& spec)
+{
+    const bool covered = spec.x <= spec.full_x && spec.y <= spec.full_y
+                         && spec.x + spec.width >= spec.full_x + spec.full_width
+                         && spec.y + spec.height >= spec.full_y + spec.full_height;
+    return covered ? sim::Plane(spec.full_width, spec.full_height, sim::Plane::Uninitialized{})
+                   : sim::Plane(spec.full_width, spec.full_height);
 }
 
 int find_channel(const OIIO::ImageSpec& spec, std::initializer_list<std::string> names)
@@ -89,15 +120,6 @@ int find_channel(const OIIO::ImageSpec& spec, std::initializer_list<std::string>
             if (spec.channel_name(c) == name)
                 return c;
     return -1;
-}
-
-sim::Plane extract(const std::vector<float>& data, int nch, int channel, int width, int height)
-{
-    sim::Plane p(width, height);
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x)
-            p.at(x, y) = data[((size_t)y * width + x) * nch + channel];
-    return p;
 }
 
 }  // namespace
@@ -127,27 +149,29 @@ RawFrame read_frame(const std::string& path, const ReadOptions& options)
     const int water = find_channel(spec, {"water", "water.Y", "water.V"});
     const int glue = find_channel(spec, {"glue", "glue.Y", "glue.V"});
 
-    const std::vector<float> data = read_display_window(*in, spec, path);
-    in->close();
-    const int w = spec.full_width, h = spec.full_height, nch = spec.nchannels;
-    for (size_t i = 0; i < data.size(); ++i)
-        if (!std::isfinite(data[i])) {
-            const size_t px = i / nch;
-            corrupt(path, format("pixel ({}, {}) channel {} is {}", px % w, px / w, spec.channel_name(int(i % nch)),
-                                 data[i]));
-        }
-
     RawFrame frame;
-    frame.width = w;
-    frame.height = h;
-    for (int c = 0; c < 3; ++c)
-        frame.rgb[c] = extract(data, nch, channel[c], w, h);
-    if (channel[3] >= 0)
-        frame.alpha = extract(data, nch, channel[3], w, h);
-    if (water >= 0)
-        frame.water = extract(data, nch, water, w, h);
-    if (glue >= 0)
-        frame.glue = extract(data, nch, glue, w, h);
+    frame.width = spec.full_width;
+    frame.height = spec.full_height;
+    // Each plane and the channel it takes: R G B, then alpha, water, glue when present.
+    std::vector<std::pair<sim::Plane*, int>> wanted;
+    for (int c = 0; c < 3; ++c) {
+        frame.rgb[c] = display_plane(spec);
+        wanted.push_back({&frame.rgb[c], channel[c]});
+    }
+    for (auto [plane, ch] : {std::pair{&frame.alpha, channel[3]}, {&frame.water, water}, {&frame.glue, glue}})
+        if (ch >= 0) {
+            *plane = display_plane(spec);
+            wanted.push_back({&**plane, ch});
+        }
+    const int nch = spec.nchannels;
+    read_display_rows(*in, spec, path, [&](int y, int x0, const float* px, int count) {
+        for (auto [plane, ch] : wanted) {
+            float* out = plane->row(y) + x0;
+            for (int x = 0; x < count; ++x)
+                out[x] = px[size_t(x) * nch + ch];
+        }
+    });
+    in->close();
 
     // EXR is always associated; a TIFF says so unless it reports unassociated alpha.
     const bool associated = frame.alpha && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
@@ -160,14 +184,15 @@ sim::Plane read_gray(const std::string& path)
 {
     OIIO::ImageSpec spec;
     auto in = open_checked(path, 0, spec);
-    const std::vector<float> data = read_display_window(*in, spec, path);
-    const int w = spec.full_width, h = spec.full_height, nch = spec.nchannels;
-    sim::Plane out(w, h);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const float* p = &data[((size_t)y * w + x) * nch];
-            out.at(x, y) = nch >= 3 ? 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2] : p[0];
+    sim::Plane out = display_plane(spec);
+    const int nch = spec.nchannels;
+    read_display_rows(*in, spec, path, [&](int y, int x0, const float* px, int count) {
+        float* row = out.row(y) + x0;
+        for (int x = 0; x < count; ++x) {
+            const float* p = px + size_t(x) * nch;
+            row[x] = nch >= 3 ? 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2] : p[0];
         }
+    });
     return out;
 }
 

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <memory>
 #include <regex>
 #include <signal.h>
 #include <unistd.h>
@@ -118,6 +119,41 @@ bool sync_file(const std::string& path, std::string& why)
     return true;
 }
 
+/// Rows per write_scanlines call: whole line blocks of the EXR compressions (16 for
+/// zip, 32 for piz and dwaa) and a band small enough to stay in cache, so the frame is
+/// never held interleaved as a whole (that copy was 16 bytes per site for RGBA).
+constexpr int kBandRows = 64;
+
+/// Interleaves the planes row by row and hands them to OIIO a band at a time: as
+/// halves converted by us for half files (vectorised, the same bits as OIIO's), as
+/// floats otherwise (OIIO converts to the file's integer type).
+bool write_bands(OIIO::ImageOutput& out, const std::vector<OutputChannel>& channels, bool halves)
+{
+    const int w = channels[0].plane->width(), h = channels[0].plane->height();
+    const size_t nch = channels.size(), row_values = size_t(w) * nch;
+    std::unique_ptr<float[]> row(new float[row_values]);
+    std::unique_ptr<float[]> float_band(halves ? nullptr : new float[row_values * kBandRows]);
+    std::unique_ptr<std::uint16_t[]> half_band(halves ? new std::uint16_t[row_values * kBandRows] : nullptr);
+    for (int y0 = 0; y0 < h; y0 += kBandRows) {
+        const int y1 = std::min(h, y0 + kBandRows);
+        for (int y = y0; y < y1; ++y) {
+            float* interleaved = halves ? row.get() : float_band.get() + (y - y0) * row_values;
+            for (size_t c = 0; c < nch; ++c) {
+                const float* plane_row = channels[c].plane->row(y);
+                for (int x = 0; x < w; ++x)
+                    interleaved[x * nch + c] = plane_row[x];
+            }
+            if (halves)
+                floats_to_halves(interleaved, half_band.get() + (y - y0) * row_values, row_values);
+        }
+        const bool ok = halves ? out.write_scanlines(y0, y1, 0, OIIO::TypeHalf, half_band.get())
+                               : out.write_scanlines(y0, y1, 0, OIIO::TypeFloat, float_band.get());
+        if (!ok)
+            return false;
+    }
+    return true;
+}
+
 }  // namespace
 
 void write_frame_atomic(const std::string& path, const std::vector<OutputChannel>& channels,
@@ -144,21 +180,6 @@ void write_frame_atomic(const std::string& path, const std::vector<OutputChannel
     for (const auto& [key, value] : options.metadata)
         spec.attribute(key, value);
 
-    std::vector<float> pixels((size_t)w * h * nch);
-    for (int y = 0; y < h; ++y)
-        for (int c = 0; c < nch; ++c) {
-            const float* row = channels[c].plane->row(y);
-            for (int x = 0; x < w; ++x)
-                pixels[((size_t)y * w + x) * nch + c] = row[x];
-        }
-    // Half files: converted here, vectorised, and handed over as they are stored.
-    std::vector<std::uint16_t> halves;
-    if (spec.format == OIIO::TypeDesc::HALF) {
-        halves.resize(pixels.size());
-        floats_to_halves(pixels.data(), halves.data(), pixels.size());
-        std::vector<float>().swap(pixels);
-    }
-
     const std::string tmp = temp_name_for(path);
     auto fail = [&](const std::string& why) {
         std::remove(tmp.c_str());
@@ -171,8 +192,7 @@ void write_frame_atomic(const std::string& path, const std::vector<OutputChannel
         const std::string why = out->geterror();
         fail(why.empty() ? std::strerror(errno) : why);
     }
-    const bool wrote = halves.empty() ? out->write_image(OIIO::TypeFloat, pixels.data())
-                                      : out->write_image(OIIO::TypeHalf, halves.data());
+    const bool wrote = write_bands(*out, channels, spec.format == OIIO::TypeDesc::HALF);
     std::string why = out->geterror();
     const bool closed = out->close();
     if (why.empty())
