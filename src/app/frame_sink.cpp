@@ -38,11 +38,6 @@ int FrameSink::channel_count() const
     return n;
 }
 
-int FrameSink::bytes_per_channel() const
-{
-    return m_options.data_type == "uint8" ? 1 : m_options.data_type == "float" ? 4 : 2;
-}
-
 std::string FrameSink::name_for(int output_number) const { return io::format_frame(m_pattern, output_number); }
 
 FrameSink::Captured FrameSink::capture(const sim::State& state, const sim::InkParams& params,

@@ -39,8 +39,6 @@ public:
     const std::string& output_space() const { return m_output_space; }
     /// Channels per written pixel (RGBA and the AOV layers).
     int channel_count() const;
-    /// Bytes per channel of the file's pixel type.
-    int bytes_per_channel() const;
 
 private:
     const color::ColorPipeline& m_colour;

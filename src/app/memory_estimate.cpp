@@ -16,22 +16,19 @@ double resident_bytes()
     return double(pages_resident) * double(::sysconf(_SC_PAGESIZE));
 }
 
-MemoryEstimate estimate_memory(int width, int height, size_t simulation_bytes_per_site, int input_channels,
-                               int output_channels, int output_bytes_per_channel)
+MemoryEstimate estimate_memory(int width, int height, size_t simulation_bytes_per_site, int output_channels)
 {
     const double sites = double(width) * height, f = sizeof(float);
     MemoryEstimate m;
     m.resident = resident_bytes();
     m.simulation = sites * double(simulation_bytes_per_site);
-    // One frame in: the decoded pixels (and their display-window copy), the planes
-    // taken from them, the stamp (water + constituents) and its alpha.
-    const double in = sites * f * (2.0 * input_channels + input_channels + 6 + 1);
-    // One frame out: rendered RGBA, the interleaved float buffer, the file's pixel
-    // type, and the same again inside the EXR/TIFF writer.
-    // Two frames are out at once: one written on the writer thread, one captured
-    // (rendered RGBA and AOV copies) waiting for it.
-    const double out = sites * (4 * f + output_channels * (f + 2.0 * output_bytes_per_channel))
-                       + sites * output_channels * f;
+    // Frames in, one at a time: its planes (the first frame's are resident already, and
+    // each next frame's read takes their place) and, while it is stamped, the stamp
+    // (water + constituents, and its alpha). Files are read a band of rows at a time.
+    const double in = sites * f * (6 + 1);
+    // Frames out: rendered RGBA and AOV copies, for the frame being written and the
+    // one captured and waiting for it; written a band of rows at a time.
+    const double out = 2 * sites * f * output_channels;
     m.frame = in + out;
     return m;
 }

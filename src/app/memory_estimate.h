@@ -17,11 +17,10 @@ struct MemoryEstimate {
     std::string describe() const;
 };
 
-/// `simulation_bytes_per_site` from Simulation::bytes_per_site(), `input_channels` of
-/// the frames read, `output_channels` written (RGBA + AOVs),
-/// `output_bytes_per_channel` of the file's pixel type.
-MemoryEstimate estimate_memory(int width, int height, size_t simulation_bytes_per_site, int input_channels,
-                               int output_channels, int output_bytes_per_channel);
+/// `simulation_bytes_per_site` from Simulation::bytes_per_site(), `output_channels`
+/// written (RGBA + AOVs). Call it with the first frame read: its planes are counted in
+/// what is resident.
+MemoryEstimate estimate_memory(int width, int height, size_t simulation_bytes_per_site, int output_channels);
 
 /// Bytes resident now, 0 where /proc is not there.
 double resident_bytes();

@@ -7,15 +7,53 @@
 #include "sim/parallel.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cstdlib>
+#include <vector>
 
 namespace OCIO = OCIO_NAMESPACE;
 
 namespace inkplay::color {
 
 namespace {
+
 constexpr int kRowsPerBand = 32;
-}
+
+/// Converts a row giving OCIO each run of equal pixels once. Every OCIO op works on
+/// one pixel at a time, so a pixel equal (bit for bit) to the one before it converts
+/// to the same value; paper, empty background and flat fills are long runs, and the
+/// transfer functions cost a powf per value (most of a frame's I/O time otherwise).
+class RowRuns {
+public:
+    void convert(const OCIO::CPUProcessor& cpu, float* r, float* g, float* b, int width)
+    {
+        auto same = [](float u, float v) { return std::bit_cast<std::uint32_t>(u) == std::bit_cast<std::uint32_t>(v); };
+        m_starts.clear();
+        m_pixels.clear();
+        for (int x = 0; x < width; ++x)
+            if (x == 0 || !same(r[x], r[x - 1]) || !same(g[x], g[x - 1]) || !same(b[x], b[x - 1])) {
+                m_starts.push_back(x);
+                m_pixels.insert(m_pixels.end(), {r[x], g[x], b[x]});
+            }
+        const long runs = long(m_starts.size());
+        OCIO::PackedImageDesc desc(m_pixels.data(), runs, 1, 3);
+        cpu.apply(desc);
+        m_starts.push_back(width);
+        for (long k = 0; k < runs; ++k)
+            for (int x = m_starts[k]; x < m_starts[k + 1]; ++x) {
+                r[x] = m_pixels[3 * k];
+                g[x] = m_pixels[3 * k + 1];
+                b[x] = m_pixels[3 * k + 2];
+            }
+    }
+
+private:
+    std::vector<int> m_starts;    ///< first pixel of each run, then the width
+    std::vector<float> m_pixels;  ///< one RGB per run
+};
+
+}  // namespace
 
 std::string resolve_config_path(const std::string& explicit_path, const std::string& shipped_path)
 {
@@ -80,17 +118,14 @@ void ColorPipeline::convert(std::array<sim::Plane*, 3> rgb, const std::string& f
         if (processor->isNoOp())
             return;
         auto cpu = processor->getDefaultCPUProcessor();
-        // Bands of rows on the worker threads: every OCIO op is per pixel, so the
-        // bands give the same values as one call (OCIO's apply is thread safe); the
-        // transfer functions cost a powf per value, a frame's largest I/O cost.
+        // Bands of rows on the worker threads (OCIO's apply is thread safe).
         const int width = rgb[0]->width(), height = rgb[0]->height();
         const int bands = (height + kRowsPerBand - 1) / kRowsPerBand;
-        const ptrdiff_t stride = ptrdiff_t(rgb[0]->stride() * sizeof(float));
         sim::parallel_for_index(size_t(bands), [&](size_t band) {
-            const int y0 = int(band) * kRowsPerBand, rows = std::min(kRowsPerBand, height - y0);
-            OCIO::PlanarImageDesc desc(rgb[0]->row(y0), rgb[1]->row(y0), rgb[2]->row(y0), nullptr, width, rows,
-                                       OCIO::BIT_DEPTH_F32, sizeof(float), stride);
-            cpu->apply(desc);
+            RowRuns runs;
+            const int y0 = int(band) * kRowsPerBand, y1 = std::min(height, y0 + kRowsPerBand);
+            for (int y = y0; y < y1; ++y)
+                runs.convert(*cpu, rgb[0]->row(y), rgb[1]->row(y), rgb[2]->row(y), width);
         });
     } catch (const OCIO::Exception& e) {
         throw Error(ErrorKind::config, "OCIO conversion " + from + " -> " + to + ": " + e.what());

@@ -1,6 +1,7 @@
 #include "io/frame_reader.h"
 
 #include "io/exr_header_check.h"
+#include "io/half_pixels.h"
 #include "sim/stamp.h"
 
 #include "common/error.h"
@@ -78,21 +79,33 @@ void read_display_rows(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, const 
     const int band_rows = spec.tile_height > 0 ? (kBandRows + spec.tile_height - 1) / spec.tile_height * spec.tile_height
                                                : kBandRows;
     const int first = spec.tile_height > 0 ? spec.y + (y0 - spec.y) / band_rows * band_rows : y0;
-    std::unique_ptr<float[]> band(new float[size_t(spec.width) * nch * band_rows]);
+    // Half files are read as stored and converted here (exact, vectorised); anything
+    // else is converted to float by OIIO.
+    bool halves = spec.format == OIIO::TypeDesc::HALF;
+    for (const auto& format : spec.channelformats)
+        halves = halves && format == OIIO::TypeDesc::HALF;
+    const OIIO::TypeDesc type = halves ? OIIO::TypeHalf : OIIO::TypeFloat;
+    const size_t band_values = size_t(spec.width) * nch * band_rows;
+    std::unique_ptr<float[]> band(new float[halves ? size_t(x1 - x0) * nch : band_values]);
+    std::unique_ptr<std::uint16_t[]> half_band(halves ? new std::uint16_t[band_values] : nullptr);
+    void* const buffer = halves ? static_cast<void*>(half_band.get()) : static_cast<void*>(band.get());
     for (int yb = first; yb < y1; yb += band_rows) {
         const int ye = std::min(yb + band_rows, spec.y + spec.height);
         const int sub = in.current_subimage();
         const bool read = spec.tile_height > 0
                               ? in.read_tiles(sub, 0, spec.x, spec.x + spec.width, yb, ye, spec.z, spec.z + 1, 0, nch,
-                                              OIIO::TypeFloat, band.get())
-                              : in.read_scanlines(sub, 0, yb, ye, spec.z, 0, nch, OIIO::TypeFloat, band.get());
+                                              type, buffer)
+                              : in.read_scanlines(sub, 0, yb, ye, spec.z, 0, nch, type, buffer);
         if (!read || in.has_error()) {
             std::string why = in.geterror();
             corrupt(path, why.empty() ? "truncated or corrupt pixel data" : why);
         }
         for (int y = std::max(yb, y0); y < std::min(ye, y1); ++y) {
-            const float* row = band.get() + (size_t(y - yb) * spec.width + (x0 - spec.x)) * nch;
+            const size_t offset = (size_t(y - yb) * spec.width + (x0 - spec.x)) * nch;
             const size_t values = size_t(x1 - x0) * nch;
+            if (halves)
+                halves_to_floats(half_band.get() + offset, band.get(), values);
+            const float* row = halves ? band.get() : band.get() + offset;
             for (size_t i = 0; i < values; ++i)
                 if (!std::isfinite(row[i]))
                     corrupt(path, format("pixel ({}, {}) channel {} is {}", x0 - spec.full_x + int(i / nch),

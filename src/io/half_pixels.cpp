@@ -27,4 +27,20 @@ void floats_to_halves(const float* in, std::uint16_t* out, size_t n)
 #endif
 }
 
+INKPLAY_VECTOR_CLONES
+void halves_to_floats(const std::uint16_t* in, float* out, size_t n)
+{
+#if defined(__FLT16_MANT_DIG__)
+    // Exact (every half is a float): one vcvtph2ps per vector with F16C.
+    for (size_t i = 0; i < n; ++i)
+        out[i] = static_cast<float>(std::bit_cast<_Float16>(in[i]));
+#else
+    for (size_t i = 0; i < n; ++i) {
+        Imath::half h;
+        h.setBits(in[i]);
+        out[i] = float(h);
+    }
+#endif
+}
+
 }  // namespace inkplay::io

@@ -5,7 +5,11 @@
 
 #include <doctest/doctest.h>
 
+#include <OpenColorIO/OpenColorIO.h>
+
 #include <cstdlib>
+#include <cstring>
+#include <utility>
 
 using namespace inkplay;
 
@@ -76,5 +80,45 @@ TEST_CASE("a_broken_config_is_named")
     } catch (const Error& e) {
         CHECK(e.kind() == ErrorKind::config);
         CHECK(std::string(e.what()).find("/nonexistent/config.ocio") != std::string::npos);
+    }
+}
+
+TEST_CASE("a_frame_converts_pixel_for_pixel_as_ocio_converts_each_pixel")
+{
+    // Runs of equal pixels (converted once each) between noise, over several bands
+    // of rows: every pixel must carry OCIO's own result for that pixel, bit for bit.
+    const color::ColorPipeline colour(shipped);
+    OCIO_NAMESPACE::ConstConfigRcPtr config = OCIO_NAMESPACE::Config::CreateFromFile(shipped.c_str());
+    for (auto [from, to] : {std::pair{"ACEScg", "sRGB - Texture"}, {"sRGB - Texture", "ACEScg"}}) {
+        CAPTURE(from);
+        const int w = 45, h = 71;
+        std::array<sim::Plane, 3> rgb;
+        for (int c = 0; c < 3; ++c) {
+            rgb[c].reset(w, h);
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x) {
+                    const unsigned n = unsigned(x * 2654435761u) ^ unsigned(y * 40503u) ^ unsigned(c * 977u);
+                    rgb[c].at(x, y) = (x / 5 + y) % 2 ? 1.f : float(n % 3000) / 1000.f - 0.5f;
+                }
+        }
+        rgb[0].at(10, 3) = -0.f;  // a signed zero is a pixel of its own
+        for (int x = 0; x < w; ++x)  // rows where only green, or only blue, changes
+            for (int c = 0; c < 3; ++c) {
+                rgb[c].at(x, 5) = c == 1 ? 0.01f * float(x) : 0.3f;
+                rgb[c].at(x, 6) = c == 2 ? 0.02f * float(x) : 0.6f;
+            }
+        const auto before = rgb;
+        colour.convert({&rgb[0], &rgb[1], &rgb[2]}, from, to);
+        auto cpu = config->getProcessor(from, to)->getDefaultCPUProcessor();
+        size_t differ = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                float px[3] = {before[0].at(x, y), before[1].at(x, y), before[2].at(x, y)};
+                cpu->applyRGB(px);
+                for (int c = 0; c < 3; ++c)
+                    differ += std::memcmp(&px[c], &rgb[c].at(x, y), sizeof(float)) != 0;
+            }
+        CHECK(differ == 0);
+        CHECK(rgb[0].at(1, 0) != before[0].at(1, 0));  // something was converted
     }
 }

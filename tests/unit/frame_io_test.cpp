@@ -10,6 +10,8 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <Imath/half.h>
+
 using namespace inkplay;
 using namespace inkplay::io;
 
@@ -109,4 +111,131 @@ TEST_CASE("bad_files_are_named_with_the_cause")
     huge += std::string("comments\0string\0", 16) + std::string("\xff\xff\xff\x7f", 4) + "ink";
     expect(dir.write("huge.exr", huge), ErrorKind::input_corrupt,
            "huge.exr: not a valid EXR file: attribute 'comments' (string) claims 2147483647 bytes, the file has 3 left");
+}
+
+namespace {
+/// Values a frame can hold, with runs of equal pixels: noise, then flat stretches.
+float sample_value(int x, int y, int c)
+{
+    if ((x / 7 + y) % 3 == 0)
+        return 0.125f * float(c + 1);
+    const unsigned h = unsigned(x * 73856093) ^ unsigned(y * 19349663) ^ unsigned(c * 83492791);
+    return float(h % 20000) / 10000.f - 0.5f;  // negative too: colour can be out of gamut
+}
+
+/// What OIIO itself reads from `path`, every channel, placed in the display window.
+std::vector<float> oiio_display_pixels(const std::string& path, int& w, int& h, int& nch)
+{
+    auto in = OIIO::ImageInput::open(path);
+    REQUIRE(in);
+    const OIIO::ImageSpec spec = in->spec();
+    std::vector<float> data(size_t(spec.width) * spec.height * spec.nchannels);
+    REQUIRE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, data.data()));
+    w = spec.full_width, h = spec.full_height, nch = spec.nchannels;
+    std::vector<float> full(size_t(w) * h * nch, 0.f);
+    for (int y = 0; y < spec.height; ++y)
+        for (int x = 0; x < spec.width; ++x) {
+            const int fx = spec.x + x - spec.full_x, fy = spec.y + y - spec.full_y;
+            if (fx >= 0 && fy >= 0 && fx < w && fy < h)
+                for (int c = 0; c < nch; ++c)
+                    full[(size_t(fy) * w + fx) * nch + c] = data[(size_t(y) * spec.width + x) * nch + c];
+        }
+    return full;
+}
+}  // namespace
+
+TEST_CASE("frames_read_in_bands_equal_oiios_whole_image_read")
+{
+    // Taller than a band, data windows inside and around the display window, scanline
+    // and tiled (tiles that do not divide the window), half and float.
+    struct Layout {
+        const char* name;
+        OIIO::TypeDesc type;
+        int x, y, w, h, tile;
+    };
+    const Layout layouts[] = {
+        {"full.exr", OIIO::TypeDesc::HALF, 0, 0, 61, 150, 0},
+        {"inside.exr", OIIO::TypeDesc::HALF, 5, 9, 40, 100, 0},
+        {"around.exr", OIIO::TypeDesc::FLOAT, -3, -70, 70, 250, 0},
+        {"tiled.exr", OIIO::TypeDesc::HALF, 2, -5, 55, 140, 48},
+        {"tiled.tif", OIIO::TypeDesc::UINT16, 0, 0, 61, 150, 32},
+    };
+    test::TempDir dir;
+    for (const Layout& l : layouts) {
+        const std::string name = l.name;
+        CAPTURE(name);
+        const bool exr = name.ends_with(".exr");  // TIFF keeps no channel names: no water
+        OIIO::ImageSpec spec(l.w, l.h, 5, l.type);
+        spec.channelnames = {"R", "G", "B", "A", "water"};
+        spec.alpha_channel = 3;
+        spec.x = l.x, spec.y = l.y;
+        spec.full_x = spec.full_y = 0;
+        spec.full_width = 61, spec.full_height = 150;
+        if (l.tile)
+            spec.tile_width = spec.tile_height = l.tile;
+        std::vector<float> px(size_t(l.w) * l.h * 5);
+        for (int y = 0; y < l.h; ++y)
+            for (int x = 0; x < l.w; ++x)
+                for (int c = 0; c < 5; ++c)  // alpha 1: no unpremultiplication to compare
+                    px[(size_t(y) * l.w + x) * 5 + c] = c == 3 ? 1.f : sample_value(x, y, c) + (c == 4 ? 0.5f : 0.f);
+        {
+            auto out = OIIO::ImageOutput::create(dir / l.name);
+            REQUIRE(out->open(dir / l.name, spec));
+            REQUIRE(out->write_image(OIIO::TypeFloat, px.data()));
+            REQUIRE(out->close());
+        }
+        int w = 0, h = 0, nch = 0;
+        const std::vector<float> want = oiio_display_pixels(dir / l.name, w, h, nch);
+        const RawFrame frame = read_frame(dir / l.name);
+        REQUIRE(frame.width == 61);
+        REQUIRE(frame.height == 150);
+        REQUIRE(frame.alpha);
+        REQUIRE(bool(frame.water) == exr);
+        size_t differ = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const float* p = &want[(size_t(y) * w + x) * nch];
+                const float got[5] = {frame.rgb[0].at(x, y), frame.rgb[1].at(x, y), frame.rgb[2].at(x, y),
+                                      frame.alpha->at(x, y), exr ? frame.water->at(x, y) : p[4]};
+                for (int c = 0; c < 5; ++c) {
+                    // Outside the data window alpha is 0 and the colour stays 0.
+                    if (got[c] != p[c] && differ++ < 3)
+                        MESSAGE("(", x, ", ", y, ") channel ", c, ": ", got[c], " vs OIIO ", p[c]);
+                }
+            }
+        CHECK(differ == 0);
+    }
+}
+
+TEST_CASE("frames_written_in_bands_read_back_as_written")
+{
+    test::TempDir dir;
+    const int w = 37, h = 203;  // several bands, the last one short
+    std::array<sim::Plane, 4> p;
+    for (int c = 0; c < 4; ++c) {
+        p[c].reset(w, h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                p[c].at(x, y) = sample_value(x, y, c);
+    }
+    for (const char* type : {"half", "float"}) {
+        CAPTURE(type);
+        WriteOptions o;
+        o.compression = "zip";
+        o.data_type = type;
+        write_frame_atomic(dir / "b.exr", channels(p), o);
+        auto in = OIIO::ImageInput::open(dir / "b.exr");
+        REQUIRE(in);
+        std::vector<float> back(size_t(w) * h * 4);
+        REQUIRE(in->read_image(0, 0, 0, 4, OIIO::TypeFloat, back.data()));
+        size_t differ = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                for (int c = 0; c < 4; ++c) {
+                    const float v = p[c].at(x, y);
+                    const float want = std::string(type) == "half" ? float(Imath::half(v)) : v;
+                    differ += back[(size_t(y) * w + x) * 4 + c] != want;
+                }
+        CHECK(differ == 0);
+    }
 }

@@ -1,5 +1,6 @@
-// floats_to_halves against Imath::half, the conversion OIIO makes when it writes a
-// half file itself: the same 16 bits for every float that matters.
+// floats_to_halves and halves_to_floats against Imath::half, the conversions OIIO
+// makes when it writes or reads a half file itself: the same bits for every value
+// that matters.
 
 #include "io/half_pixels.h"
 
@@ -69,4 +70,23 @@ TEST_CASE("float_to_half_keeps_nan_a_nan")
         x.setBits(h);
         CHECK(x.isNan());
     }
+}
+
+TEST_CASE("half_to_float_gives_imaths_value_for_every_half")
+{
+    std::vector<std::uint16_t> in(65536);
+    for (std::uint32_t bits = 0; bits < in.size(); ++bits)
+        in[bits] = std::uint16_t(bits);
+    std::vector<float> out(in.size());
+    inkplay::io::halves_to_floats(in.data(), out.data(), in.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < in.size(); ++i) {
+        Imath::half h;
+        h.setBits(in[i]);
+        const bool same = h.isNan() ? std::isnan(out[i]) : std::bit_cast<std::uint32_t>(out[i])
+                                                               == std::bit_cast<std::uint32_t>(float(h));
+        if (!same && differ++ < 5)
+            MESSAGE("half bits ", in[i], ": ", out[i], " vs Imath ", float(h));
+    }
+    CHECK(differ == 0);
 }
