@@ -204,26 +204,26 @@ std::vector<Result> e2e_cases(int w, int h, int threads, const std::string& inkp
         out->write_image(OIIO::TypeFloat, px.data());
         out->close();
     }
-    std::vector<Result> results;
-    for (bool write : {true, false}) {
-        const std::string cmd = OIIO::Strutil::fmt::format(
-            "'{}' '{}/in.#.exr' -o '{}/out.#.exr' -q --threads {} --set simStepExit=0 --set stepsPerFrame=3{}",
-            inkplay, dir, dir, threads, write ? "" : " --no-output");
-        const std::string quiet = cmd + " 2>/dev/null";  // the blank-paper warning
-        std::vector<double> times;
-        for (int rep = 0; rep < 3; ++rep) {
+    // The two runs alternate, so that drift on a shared machine falls on both alike.
+    std::vector<double> times[2];  // [0] written, [1] output off
+    bool failed = false;
+    for (int rep = 0; rep < 5 && !failed; ++rep)
+        for (int off = 0; off < 2 && !failed; ++off) {
+            const std::string cmd = OIIO::Strutil::fmt::format(
+                "'{}' '{}/in.#.exr' -o '{}/out.#.exr' -q --threads {} --set simStepExit=0 --set stepsPerFrame=3{}",
+                inkplay, dir, dir, threads, off ? " --no-output" : "");
             const auto t0 = Clock::now();
-            if (std::system(quiet.c_str()) != 0) {
+            if (std::system((cmd + " 2>/dev/null").c_str()) != 0) {  // (quiet: the blank-paper warning)
                 std::fprintf(stderr, "inkplay-bench: failed: %s\n", cmd.c_str());
-                break;
+                failed = true;
             }
-            times.push_back(seconds_since(t0) / (frames * 3));
+            times[off].push_back(seconds_since(t0) / (frames * 3));
         }
-        if (times.empty())
-            continue;
-        Result r = make(write ? "e2e" : "e2e_nowrite", w, h, threads, median(times), sim::bytes_per_site_step());
-        r.note = OIIO::Strutil::fmt::format("  ({:.1f} steps/s, EXR {})", 1.0 / median(times),
-                                            write ? "written" : "not written");
+    std::vector<Result> results;
+    for (int off = 0; off < 2 && !failed; ++off) {
+        const double t = median(times[off]);
+        Result r = make(off ? "e2e_nowrite" : "e2e", w, h, threads, t, sim::bytes_per_site_step());
+        r.note = OIIO::Strutil::fmt::format("  ({:.1f} steps/s, EXR {})", 1.0 / t, off ? "not written" : "written");
         results.push_back(r);
     }
     fs::remove_all(dir);
