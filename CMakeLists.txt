@@ -28,6 +28,15 @@ if(INKPLAY_SANITIZE)
   add_compile_definitions(INKPLAY_NO_CLONES)
 endif()
 
+# A CI stage builds for one instruction set only (scripts/test-isa.sh: x86-64-v3,
+# AVX2), so that the kernel versions this machine would not pick are run and their
+# frames compared with the default build's.
+set(INKPLAY_ISA "" CACHE STRING "compile for this -march only, without kernel versions (e.g. x86-64-v3)")
+if(INKPLAY_ISA)
+  add_compile_options(-march=${INKPLAY_ISA})
+  add_compile_definitions(INKPLAY_NO_CLONES)
+endif()
+
 include(cmake/Dependencies.cmake)
 
 # The host plugins (plugins/) link the same static libraries into shared objects.
