@@ -119,7 +119,7 @@ float sample_value(int x, int y, int c)
 {
     if ((x / 7 + y) % 3 == 0)
         return 0.125f * float(c + 1);
-    const unsigned h = unsigned(x * 73856093) ^ unsigned(y * 19349663) ^ unsigned(c * 83492791);
+    const unsigned h = unsigned(x) * 73856093u ^ unsigned(y) * 19349663u ^ unsigned(c) * 83492791u;
     return float(h % 20000) / 10000.f - 0.5f;  // negative too: colour can be out of gamut
 }
 
