@@ -246,24 +246,28 @@ bool can_advect_in_place(const InkParams& p, bool periodic)
 
 namespace {
 
-/// Three rolling copies of rho for rows y-1, y, y+1, over one tile row's active tiles
-/// and one site either side, 0 outside the canvas (outside counts as dry, as in the
-/// plain trace). Indexed by x (-1 <= x <= width).
-class RhoRows {
+/// Three rolling copies of the old (not yet advected) flow pigment rows y-1, y, y+1
+/// and of rho, over one tile row's active tiles and one site either side, 0 outside
+/// the canvas. Indexed by x (-1 <= x <= width).
+class OldRows {
 public:
-    explicit RhoRows(int width) : m_stride(size_t(width) + 2)
+    OldRows(int width, int planes) : m_stride(size_t(width) + 2), m_planes(planes)
     {
         thread_local std::vector<float> buffer;  // kept between calls: no allocation per row
-        if (buffer.size() < 3 * m_stride)
-            buffer.resize(3 * m_stride);
+        if (buffer.size() < 3 * size_t(planes) * m_stride)
+            buffer.resize(3 * size_t(planes) * m_stride);
         m_data = buffer.data();
     }
-    /// Row `offset` (-1, 0 or +1) from the row being advected.
-    float* row(int offset) const { return m_data + size_t((m_base + offset + 4) % 3) * m_stride + 1; }
+    /// Row `offset` (-1, 0 or +1) from the row being advected; plane nc is rho.
+    float* row(int offset, int plane) const
+    {
+        return m_data + (size_t((m_base + offset + 4) % 3) * m_planes + plane) * m_stride + 1;
+    }
     void advance() { m_base = (m_base + 1) % 3; }
 
 private:
     size_t m_stride;
+    int m_planes;
     int m_base = 0;
     float* m_data;
 };
@@ -287,101 +291,57 @@ void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, 
                 std::copy(st.pf[c].row(y1 - 1) + tile.x0, st.pf[c].row(y1 - 1) + tile.x1,
                           edges[c].row(edge_row + 1) + tile.x0);
             }
-    // For a row of the even tile row above or below this odd one: the tile row and
-    // its row in `edges`, where the kept old pigment is for the tiles that ran.
-    auto kept = [&](int yy, int& other_ty) {
-        if (even || (yy >= y0 && yy < y1) || yy < 0 || yy >= height)
-            return -1;
-        other_ty = yy < y0 ? row.ty - 1 : row.ty + 1;
-        return other_ty < row.ty ? 2 * (other_ty / 2) + 1 : 2 * (other_ty / 2);
-    };
-    RhoRows rho(width);
-    auto load_rho = [&](int offset, int yy) {
-        float* out = rho.row(offset);
+    OldRows old(width, nc + 1);
+    // Old row yy into slot `offset`: from the planes, except the rows of an even tile
+    // row above or below this odd one whose tiles ran: from the copies they kept.
+    auto load = [&](int offset, int yy) {
+        const bool outside = yy < 0 || yy >= height;
+        const int other_ty = yy < y0 ? row.ty - 1 : yy >= y1 ? row.ty + 1 : row.ty;
+        const bool kept = !outside && !even && other_ty != row.ty;
+        const int kept_row = other_ty < row.ty ? 2 * (other_ty / 2) + 1 : 2 * (other_ty / 2);
         for (const Tile& tile : row.tiles) {
             const int a = std::max(tile.x0 - 1, 0), b = std::min(tile.x1 + 1, width);
-            out[tile.x0 - 1] = 0.f;  // outside the canvas, else overwritten below
-            out[tile.x1] = 0.f;
-            if (yy < 0 || yy >= height)
-                std::fill(out + a, out + b, 0.f);
-            else
-                std::copy(st.rho.row(yy) + a, st.rho.row(yy) + b, out + a);
+            for (int c = 0; c <= nc; ++c) {
+                float* out = old.row(offset, c);
+                out[tile.x0 - 1] = 0.f;  // outside the canvas, else overwritten below
+                out[tile.x1] = 0.f;
+                if (outside) {
+                    std::fill(out + a, out + b, 0.f);
+                    continue;
+                }
+                const float* from = c == nc ? st.rho.row(yy) : st.pf[c].row(yy);
+                std::copy(from + a, from + b, out + a);
+                if (kept && c < nc)
+                    for (int x = a; x < b; ++x)
+                        if (row.active_at(other_ty, x))
+                            out[x] = edges[c].row(kept_row)[x];
+            }
         }
     };
-    // Advected pigment goes to two result rows, not to the planes: row y-1's old
-    // pigment is read by the advection of row y, so the fixture of row y-1 (which
-    // writes the planes) runs once row y is advected. Inside the canvas the window
-    // reads the planes themselves; at its edges and next to kept rows, a padded copy
-    // of the block's three rows.
-    thread_local std::vector<float> results, padded;
-    if (results.size() < 2 * size_t(nc) * width)
-        results.resize(2 * size_t(nc) * width);
-    if (padded.size() < 3 * size_t(nc) * (kBlock + 2))
-        padded.resize(3 * size_t(nc) * (kBlock + 2));
-    auto result = [&](int c, int yy) { return results.data() + size_t((yy & 1) * nc + c) * width; };
-    std::vector<Window> windows(nc);
-    std::vector<const float*> fixture_in(nc);
-    std::vector<float*> fixture_out(nc);
-    auto fix = [&](int yy) {
-        for (int c = 0; c < nc; ++c) {
-            fixture_in[c] = result(c, yy);
-            fixture_out[c] = st.pf[c].row(yy);
-        }
-        for (const Tile& tile : row.tiles)
-            fixture_rows(st, p, yy, tile.x0, tile.x1, fixture_in.data(), fixture_out.data());
-    };
-    load_rho(-1, y0 - 1);
-    load_rho(0, y0);
+    load(-1, y0 - 1);
+    load(0, y0);
     Traces t;
     for (int y = y0; y < y1; ++y) {
-        load_rho(1, y + 1);
-        const float* rho_rows[3] = {rho.row(-1), rho.row(0), rho.row(1)};
-        int ty_above = 0, ty_below = 0;
-        const int kept_above = kept(y - 1, ty_above), kept_below = kept(y + 1, ty_below);
+        load(1, y + 1);
+        const float* rho_rows[3] = {old.row(-1, nc), old.row(0, nc), old.row(1, nc)};
         for (const Tile& tile : row.tiles) {
             for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
                 const int n = std::min(kBlock, tile.x1 - b0);
                 trace_block(st, p, y, b0, n, t, rho_rows);
                 if (!t.local)
                     throw Error(ErrorKind::internal, "advection: a back trace reached beyond its neighbours");
-                const bool inside_x = b0 >= 1 && b0 + n <= width - 1;
-                for (int c = 0; c < nc; ++c)
-                    for (int k = 0; k < 3; ++k) {
-                        const int yy = y - 1 + k;
-                        const int kept_row = k == 0 ? kept_above : k == 2 ? kept_below : -1;
-                        if (inside_x && yy >= 0 && yy < height && kept_row < 0) {
-                            windows[c].rows[k] = st.pf[c].row(yy) + b0;
-                            continue;
-                        }
-                        float* out = padded.data() + size_t(3 * c + k) * (kBlock + 2) + 1;  // out[j]: x = b0 + j
-                        const int a = std::max(b0 - 1, 0), b = std::min(b0 + n + 1, width);
-                        out[-1] = out[n] = 0.f;  // outside the canvas, else overwritten below
-                        if (yy < 0 || yy >= height) {
-                            std::fill(out - 1, out + n + 1, 0.f);
-                        } else {
-                            std::copy(st.pf[c].row(yy) + a, st.pf[c].row(yy) + b, out + (a - b0));
-                            const int other_ty = k == 0 ? ty_above : ty_below;
-                            if (kept_row >= 0)
-                                for (int x = a; x < b; ++x)
-                                    if (row.active_at(other_ty, x))
-                                        out[x - b0] = edges[c].row(kept_row)[x];
-                        }
-                        windows[c].rows[k] = out;
-                    }
                 for (int c = 0; c < nc; ++c) {
-                    const Window& w = windows[c];
-                    blend_block(t, w.rows[1], result(c, y) + b0, n,
+                    const Window w{{old.row(-1, c) + b0, old.row(0, c) + b0, old.row(1, c) + b0}};
+                    blend_block(t, w.rows[1], st.pf[c].row(y) + b0, n,
                                 [&](int k, int j) { return w.corner(k, j, t.left[j], t.up[j]); });
                 }
-                newly_wet(st, t, y, b0, n, [&](int c, int sx, int sy) { return windows[c].rows[sy - y + 1][sx - b0]; },
-                          [&](int c) { return result(c, y); });
+                newly_wet(st, t, y, b0, n, [&](int c, int sx, int sy) { return old.row(sy - y, c)[sx]; },
+                          [&](int c) { return st.pf[c].row(y); });
             }
+            fixture(st, st.pf, p, Tile{tile.x0, tile.x1, y, y + 1});
         }
-        if (y > y0)
-            fix(y - 1);
-        rho.advance();
+        old.advance();
     }
-    fix(y1 - 1);
 }
 
 }  // namespace inkplay::sim::fast

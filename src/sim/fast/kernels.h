@@ -79,17 +79,12 @@ void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
 /// that only the old pigment of neighbours is needed.
 bool can_advect_in_place(const InkParams& p, bool periodic);
 /// = sim::advect then sim::fixture for a tile row, in place, without a second pf:
-/// row y's advected pigment waits in a row buffer until row y+1 has read the old one,
-/// then the fixture of row y writes it into the planes. Even tile rows run first (all
-/// in parallel), keeping their first and last rows in `edges` (nc planes of width x
+/// old rows are copied as the row advances. Even tile rows run first (all in
+/// parallel), keeping their first and last rows in `edges` (nc planes of width x
 /// 2 ceil(tiles_y / 2) rows); odd tile rows after, reading those copies.
 void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, std::vector<Plane>& edges);
 /// = sim::fixture, on the flow pigment `pf` (the advected one, before it is swapped
 /// into the state).
 void fixture(State& st, std::vector<Plane>& pf, const InkParams& p, Tile tile);
-/// The same for the sites [x0, x1) of row y, the flow pigment of each constituent c
-/// read from flow_in[c] and written to flow_out[c] (rows indexed by x).
-void fixture_rows(State& st, const InkParams& p, int y, int x0, int x1, const float* const* flow_in,
-                  float* const* flow_out);
 
 }  // namespace inkplay::sim::fast
