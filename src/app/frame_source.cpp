@@ -1,9 +1,6 @@
 #include "app/frame_source.h"
 
 #include "app/ink_params.h"
-#include "common/error.h"
-
-#include <OpenImageIO/strutil.h>
 
 namespace inkplay::app {
 
@@ -16,12 +13,10 @@ FrameSource::FrameSource(const config::ParamSet& params, const color::ColorPipel
 
 sim::FramePixels FrameSource::read(const std::string& path, int width, int height) const
 {
-    io::RawFrame raw = io::read_frame(path, m_read);
-    if (width > 0 && (raw.width != width || raw.height != height))
-        throw Error(ErrorKind::input_corrupt,
-                    OIIO::Strutil::fmt::format("{}: frame is {}x{} but the simulation is {}x{} (set by the first "
-                                               "frame); resize the sequence to one size",
-                                               path, raw.width, raw.height, width, height));
+    io::ReadOptions options = m_read;
+    options.width = width;
+    options.height = height;
+    io::RawFrame raw = io::read_frame(path, options);
     // Pigments are mixed in the display-referred working space (thesis eq. 5-6).
     const std::string from = m_colour.space_for(m_input_space, path);
     m_colour.convert({&raw.rgb[0], &raw.rgb[1], &raw.rgb[2]}, from, m_colour.working_space());

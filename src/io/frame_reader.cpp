@@ -27,7 +27,8 @@ namespace {
 }
 
 /// Opens the file at the part asked for and checks its header.
-std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, int part, OIIO::ImageSpec& spec)
+std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, int part, long long max_pixels,
+                                               OIIO::ImageSpec& spec)
 {
     if (!OIIO::Filesystem::exists(path))
         throw Error(ErrorKind::input_missing, path + ": no such file");
@@ -47,37 +48,48 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, int part
     spec = in->spec();
     if (spec.deep)
         corrupt(path, "deep image data is not supported (flatten it first, e.g. oiiotool --flatten)");
-    auto absurd = [](int w, int h) {
-        return w <= 0 || h <= 0 || w > kMaxFrameSide || h > kMaxFrameSide || (long long)w * h > kMaxFramePixels;
+    auto absurd = [&](int w, int h) {
+        return w <= 0 || h <= 0 || w > kMaxFrameSide || h > kMaxFrameSide || (long long)w * h > max_pixels;
     };
     if (absurd(spec.width, spec.height) || absurd(spec.full_width, spec.full_height))
-        corrupt(path, format("absurd image size {}x{} (display {}x{}); limit {} per side", spec.width,
-                             spec.height, spec.full_width, spec.full_height, kMaxFrameSide));
+        corrupt(path, format("absurd image size {}x{} (display {}x{}); limit {} per side, {} pixels", spec.width,
+                             spec.height, spec.full_width, spec.full_height, kMaxFrameSide, max_pixels));
     if (spec.depth > 1)
         corrupt(path, "volume images are not supported");
+    if (spec.nchannels > kMaxChannels)
+        corrupt(path, format("absurd channel count {}; limit {}", spec.nchannels, kMaxChannels));
     return in;
 }
 
 /// Rows read per call: whole line blocks of the common EXR compressions (16 for zip,
 /// 32 for piz and dwaa) and few enough that the band stays in cache, so a frame is never
-/// held interleaved in memory as a whole.
+/// held interleaved in memory as a whole. Very wide or many-channel files read fewer
+/// rows at a time, so that the band stays under kBandBytes (at least one row or one
+/// row of tiles).
 constexpr int kBandRows = 64;
+constexpr size_t kBandBytes = size_t(32) << 20;
 
 /// Reads the data window band by band (all channels, as float) and hands every row that
 /// lies in the display window to `take(display_y, display_x, pixels, count)`: `count`
 /// interleaved pixels starting at display column `display_x`. Display pixels outside
 /// the data window are never handed over; every value handed over is checked finite.
-template <typename TakeRow>
-void read_display_rows(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, const std::string& path, TakeRow&& take)
+/// `begin()` runs once, after the first band has been read and before any row is handed
+/// over: a header that promises a huge frame over missing pixel data fails before
+/// anything is allocated for the frame.
+template <typename Begin, typename TakeRow>
+void read_display_rows(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, const std::string& path, Begin&& begin,
+                       TakeRow&& take)
 {
     const int nch = spec.nchannels;
     const int x0 = std::max(spec.x, spec.full_x), x1 = std::min(spec.x + spec.width, spec.full_x + spec.full_width);
     const int y0 = std::max(spec.y, spec.full_y), y1 = std::min(spec.y + spec.height, spec.full_y + spec.full_height);
     if (x0 >= x1 || y0 >= y1)
         return;
+    const size_t row_bytes = size_t(spec.width) * nch * sizeof(float);
+    const int rows = int(std::clamp<size_t>(kBandBytes / row_bytes, 1, kBandRows));
     // Tiled files are read in whole rows of tiles, which start at the data window's top.
-    const int band_rows = spec.tile_height > 0 ? (kBandRows + spec.tile_height - 1) / spec.tile_height * spec.tile_height
-                                               : kBandRows;
+    const int band_rows = spec.tile_height > 0 ? (rows + spec.tile_height - 1) / spec.tile_height * spec.tile_height
+                                               : rows;
     const int first = spec.tile_height > 0 ? spec.y + (y0 - spec.y) / band_rows * band_rows : y0;
     // Half files are read as stored and converted here (exact, vectorised); anything
     // else is converted to float by OIIO.
@@ -85,7 +97,7 @@ void read_display_rows(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, const 
     for (const auto& format : spec.channelformats)
         halves = halves && format == OIIO::TypeDesc::HALF;
     const OIIO::TypeDesc type = halves ? OIIO::TypeHalf : OIIO::TypeFloat;
-    const size_t band_values = size_t(spec.width) * nch * band_rows;
+    const size_t band_values = size_t(spec.width) * nch * std::min(band_rows, spec.height);
     std::unique_ptr<float[]> band(new float[halves ? size_t(x1 - x0) * nch : band_values]);
     std::unique_ptr<std::uint16_t[]> half_band(halves ? new std::uint16_t[band_values] : nullptr);
     void* const buffer = halves ? static_cast<void*>(half_band.get()) : static_cast<void*>(band.get());
@@ -100,6 +112,8 @@ void read_display_rows(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, const 
             std::string why = in.geterror();
             corrupt(path, why.empty() ? "truncated or corrupt pixel data" : why);
         }
+        if (yb == first)
+            begin();
         for (int y = std::max(yb, y0); y < std::min(ye, y1); ++y) {
             const size_t offset = (size_t(y - yb) * spec.width + (x0 - spec.x)) * nch;
             const size_t values = size_t(x1 - x0) * nch;
@@ -140,7 +154,12 @@ int find_channel(const OIIO::ImageSpec& spec, std::initializer_list<std::string>
 RawFrame read_frame(const std::string& path, const ReadOptions& options)
 {
     OIIO::ImageSpec spec;
-    auto in = open_checked(path, options.part, spec);
+    auto in = open_checked(path, options.part, options.max_pixels, spec);
+    if (options.width > 0 && (spec.full_width != options.width || spec.full_height != options.height))
+        throw Error(ErrorKind::input_corrupt,
+                    format("{}: frame is {}x{} but the sequence is {}x{} (set by its first frame); resize the "
+                           "sequence to one size",
+                           path, spec.full_width, spec.full_height, options.width, options.height));
     const std::string prefix = options.layer.empty() ? "" : options.layer + ".";
     int channel[4] = {
         find_channel(spec, {prefix + "R", prefix + "r", prefix + "red"}),
@@ -167,23 +186,27 @@ RawFrame read_frame(const std::string& path, const ReadOptions& options)
     frame.height = spec.full_height;
     // Each plane and the channel it takes: R G B, then alpha, water, glue when present.
     std::vector<std::pair<sim::Plane*, int>> wanted;
-    for (int c = 0; c < 3; ++c) {
-        frame.rgb[c] = display_plane(spec);
-        wanted.push_back({&frame.rgb[c], channel[c]});
-    }
-    for (auto [plane, ch] : {std::pair{&frame.alpha, channel[3]}, {&frame.water, water}, {&frame.glue, glue}})
-        if (ch >= 0) {
-            *plane = display_plane(spec);
-            wanted.push_back({&**plane, ch});
+    auto allocate_planes = [&] {
+        for (int c = 0; c < 3; ++c) {
+            frame.rgb[c] = display_plane(spec);
+            wanted.push_back({&frame.rgb[c], channel[c]});
         }
+        for (auto [plane, ch] : {std::pair{&frame.alpha, channel[3]}, {&frame.water, water}, {&frame.glue, glue}})
+            if (ch >= 0) {
+                *plane = display_plane(spec);
+                wanted.push_back({&**plane, ch});
+            }
+    };
     const int nch = spec.nchannels;
-    read_display_rows(*in, spec, path, [&](int y, int x0, const float* px, int count) {
+    read_display_rows(*in, spec, path, allocate_planes, [&](int y, int x0, const float* px, int count) {
         for (auto [plane, ch] : wanted) {
             float* out = plane->row(y) + x0;
             for (int x = 0; x < count; ++x)
                 out[x] = px[size_t(x) * nch + ch];
         }
     });
+    if (wanted.empty())  // no part of the data window lies in the display window
+        allocate_planes();
     in->close();
 
     // EXR is always associated; a TIFF says so unless it reports unassociated alpha.
@@ -196,16 +219,19 @@ RawFrame read_frame(const std::string& path, const ReadOptions& options)
 sim::Plane read_gray(const std::string& path)
 {
     OIIO::ImageSpec spec;
-    auto in = open_checked(path, 0, spec);
-    sim::Plane out = display_plane(spec);
+    auto in = open_checked(path, 0, kMaxFramePixels, spec);
+    sim::Plane out;
+    auto allocate_plane = [&] { out = display_plane(spec); };
     const int nch = spec.nchannels;
-    read_display_rows(*in, spec, path, [&](int y, int x0, const float* px, int count) {
+    read_display_rows(*in, spec, path, allocate_plane, [&](int y, int x0, const float* px, int count) {
         float* row = out.row(y) + x0;
         for (int x = 0; x < count; ++x) {
             const float* p = px + size_t(x) * nch;
             row[x] = nch >= 3 ? 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2] : p[0];
         }
     });
+    if (out.width() == 0)  // no part of the data window lies in the display window
+        allocate_plane();
     return out;
 }
 

@@ -11,9 +11,21 @@
 
 namespace inkplay::io {
 
+/// Largest frame accepted, per side and in total, and most channels: a header beyond
+/// these is corrupt or hostile, and allocating for it would take the machine down.
+constexpr int kMaxFrameSide = 32768;
+constexpr long long kMaxFramePixels = 1ll << 28;
+constexpr int kMaxChannels = 1024;
+
 struct ReadOptions {
     std::string layer;  ///< EXR layer holding the colour ("diffuse" -> diffuse.R ...), "" = R G B A
     int part = 0;       ///< EXR part (OIIO subimage)
+    /// The display window every frame of the sequence has (0 = any): a frame of another
+    /// size is rejected from its header, before any pixel is decoded.
+    int width = 0, height = 0;
+    /// Largest data or display window accepted, in pixels (the fuzzer asks for less, so
+    /// that each input decodes in well under its time limit).
+    long long max_pixels = kMaxFramePixels;
 };
 
 struct RawFrame {
@@ -23,11 +35,6 @@ struct RawFrame {
     std::optional<sim::Plane> water;  ///< a `water` channel, when the file has one
     std::optional<sim::Plane> glue;   ///< a `glue` channel, when the file has one
 };
-
-/// Largest frame accepted, per side and in total: a header beyond these is corrupt
-/// or hostile, and allocating for it would take the machine down.
-constexpr int kMaxFrameSide = 32768;
-constexpr long long kMaxFramePixels = 1ll << 28;
 
 /// Throws Error(input_missing) or Error(input_corrupt), naming the file and the cause.
 RawFrame read_frame(const std::string& path, const ReadOptions& options = {});

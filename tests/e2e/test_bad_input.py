@@ -65,7 +65,7 @@ def test_a_frame_of_another_size_is_refused(tmp):
     good_sequence(tmp, 2)
     write_image(str(tmp / "s.0003.tif"), stroke_rgba(w=32, h=32, cx=10, cy=10))
     expect_failure(tmp, [tmp / "s.#.tif", "-o", tmp / "o.#.exr"], 65,
-                   "s.0003.tif: frame is 32x32 but the simulation is 48x40")
+                   "s.0003.tif: frame is 32x32 but the sequence is 48x40")
     assert os.path.exists(tmp / "o.0002.exr")
 
 

@@ -113,6 +113,54 @@ TEST_CASE("bad_files_are_named_with_the_cause")
            "huge.exr: not a valid EXR file: attribute 'comments' (string) claims 2147483647 bytes, the file has 3 left");
 }
 
+TEST_CASE("a_frame_of_another_size_is_refused_from_its_header")
+{
+    // The pixel data is cut off: the size is refused before any of it is decoded.
+    test::TempDir dir;
+    OIIO::ImageSpec spec(64, 48, 4, OIIO::TypeDesc::HALF);
+    std::vector<float> px(64 * 48 * 4);
+    for (size_t i = 0; i < px.size(); ++i)
+        px[i] = float((i * 2654435761u) % 1000) / 1000.f;  // noise: the pixel data is most of the file
+    auto out = OIIO::ImageOutput::create(dir / "whole.exr");
+    REQUIRE(out->open(dir / "whole.exr", spec));
+    REQUIRE(out->write_image(OIIO::TypeFloat, px.data()));
+    REQUIRE(out->close());
+    std::string bytes;
+    REQUIRE(OIIO::Filesystem::read_text_file(dir / "whole.exr", bytes));
+    const std::string cut = dir.write("cut.exr", bytes.substr(0, bytes.size() / 2));
+    ReadOptions sequence;
+    sequence.width = 64, sequence.height = 40;
+    try {
+        read_frame(cut, sequence);
+        FAIL("a frame of another size was read");
+    } catch (const Error& e) {
+        CHECK(e.kind() == ErrorKind::input_corrupt);
+        CHECK_MESSAGE(std::string(e.what()).find("cut.exr: frame is 64x48 but the sequence is 64x40") != std::string::npos,
+                      std::string(e.what()));
+    }
+    sequence.height = 48;
+    CHECK_THROWS_AS(read_frame(cut, sequence), Error);  // the right size: now the cut data is the error
+    CHECK(read_frame(dir / "whole.exr", sequence).height == 48);
+}
+
+TEST_CASE("a_header_with_absurd_channel_counts_is_refused")
+{
+    test::TempDir dir;
+    OIIO::ImageSpec spec(2, 1, kMaxChannels + 1, OIIO::TypeDesc::HALF);
+    std::vector<float> px(2 * (kMaxChannels + 1), 0.f);
+    auto out = OIIO::ImageOutput::create(dir / "many.exr");
+    REQUIRE(out->open(dir / "many.exr", spec));
+    REQUIRE(out->write_image(OIIO::TypeFloat, px.data()));
+    REQUIRE(out->close());
+    try {
+        read_frame(dir / "many.exr");
+        FAIL("1025 channels were read");
+    } catch (const Error& e) {
+        CHECK_MESSAGE(std::string(e.what()).find("many.exr: absurd channel count 1025; limit 1024") != std::string::npos,
+                      std::string(e.what()));
+    }
+}
+
 namespace {
 /// Values a frame can hold, with runs of equal pixels: noise, then flat stretches.
 float sample_value(int x, int y, int c)
