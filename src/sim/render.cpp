@@ -4,8 +4,38 @@
 #include "sim/math.h"
 
 #include "sim/parallel.h"
+#include "sim/vector_clones.h"
+
+#include <algorithm>
+#include <vector>
 
 namespace inkplay::sim {
+
+namespace {
+
+/// One row of render(): branch-free, so that it vectorises (the pixel's two cases are
+/// both computed and one selected; a division by a zero alpha gives a value that is
+/// never selected). `px`, `pf` hold the three colour pigments' rows, a row of zeros
+/// for a colour the state has no pigment for (clamp(0 + 0) = 0: the same value).
+INKPLAY_VECTOR_CLONES
+void render_row(const float* const px[3], const float* const pf[3], const float* px_alpha, const float* pf_alpha,
+                const float* rho_trim, const float* grain, bool trimming, float trim_scale, float trim_bias,
+                float* const out[4], int width)
+{
+    for (int x = 0; x < width; ++x) {
+        const bool bare = trimming && rho_trim[x] + trim_scale * (grain[x] + trim_bias) < 0.f;
+        const float a = clampf(px_alpha[x] + pf_alpha[x], 0.f, 1.f);
+        for (int c = 0; c < 3; ++c) {
+            const float ink = clampf(px[c][x] + pf[c][x], 0.f, 1.f);
+            const float ratio = ink / a;
+            const float colour = a > 0.f ? 1.f - std::min(ratio, 1.f) : 1.f;
+            out[c][x] = bare ? 1.f : colour;
+        }
+        out[3][x] = bare ? 0.f : a;
+    }
+}
+
+}  // namespace
 
 Rendered render(const State& st, const InkParams& params)
 {
@@ -14,24 +44,18 @@ Rendered render(const State& st, const InkParams& params)
     Rendered out;
     for (auto& p : out.rgba)
         p.allocate(width, height);  // every site is written below
+    const std::vector<float> zeros(size_t(width), 0.f);
     parallel_for_index(size_t(height), [&](size_t row) {
         const int y = int(row);
-        for (int x = 0; x < width; ++x) {
-            if (params.boundary_trimming
-                && st.rho_trim.at(x, y) + params.trim_scale * (st.grain.at(x, y) + params.trim_bias) < 0.f) {
-                out.rgba[0].at(x, y) = out.rgba[1].at(x, y) = out.rgba[2].at(x, y) = 1.f;
-                out.rgba[3].at(x, y) = 0.f;
-                continue;
-            }
-            const float a = clampf(st.px[ch.alpha()].at(x, y) + st.pf[ch.alpha()].at(x, y), 0.f, 1.f);
-            for (int c = 0; c < 3; ++c) {
-                float ink = 0.f;
-                if (c < ch.pigments)
-                    ink = clampf(st.px[c].at(x, y) + st.pf[c].at(x, y), 0.f, 1.f);
-                out.rgba[c].at(x, y) = a > 0.f ? 1.f - std::min(ink / a, 1.f) : 1.f;
-            }
-            out.rgba[3].at(x, y) = a;
+        const float* px[3];
+        const float* pf[3];
+        for (int c = 0; c < 3; ++c) {
+            px[c] = c < ch.pigments ? st.px[c].row(y) : zeros.data();
+            pf[c] = c < ch.pigments ? st.pf[c].row(y) : zeros.data();
         }
+        float* const rgba[4] = {out.rgba[0].row(y), out.rgba[1].row(y), out.rgba[2].row(y), out.rgba[3].row(y)};
+        render_row(px, pf, st.px[ch.alpha()].row(y), st.pf[ch.alpha()].row(y), st.rho_trim.row(y), st.grain.row(y),
+                   params.boundary_trimming, params.trim_scale, params.trim_bias, rgba, width);
     });
     return out;
 }
