@@ -68,6 +68,10 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, int part
 /// row of tiles).
 constexpr int kBandRows = 64;
 constexpr size_t kBandBytes = size_t(32) << 20;
+/// Most a band may take when whole rows of tiles make it bigger than kBandBytes: tiles
+/// of a real file are far smaller (an 8K-wide row of 256-row tiles, 16 channels, is
+/// 128 MB).
+constexpr size_t kMaxBandBytes = size_t(256) << 20;
 
 /// Reads the data window band by band (all channels, as float) and hands every row that
 /// lies in the display window to `take(display_y, display_x, pixels, count)`: `count`
@@ -98,6 +102,11 @@ void read_display_rows(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, const 
         halves = halves && format == OIIO::TypeDesc::HALF;
     const OIIO::TypeDesc type = halves ? OIIO::TypeHalf : OIIO::TypeFloat;
     const size_t band_values = size_t(spec.width) * nch * std::min(band_rows, spec.height);
+    if (band_values * sizeof(float) > kMaxBandBytes)
+        corrupt(path, format("tiles of {}x{} with {} channels: a row of them is {} MB, more than the {} MB read at "
+                             "a time",
+                             spec.tile_width, spec.tile_height, nch, band_values * sizeof(float) >> 20,
+                             kMaxBandBytes >> 20));
     std::unique_ptr<float[]> band(new float[halves ? size_t(x1 - x0) * nch : band_values]);
     std::unique_ptr<std::uint16_t[]> half_band(halves ? new std::uint16_t[band_values] : nullptr);
     void* const buffer = halves ? static_cast<void*>(half_band.get()) : static_cast<void*>(band.get());

@@ -161,6 +161,48 @@ TEST_CASE("a_header_with_absurd_channel_counts_is_refused")
     }
 }
 
+TEST_CASE("a_header_whose_rows_of_tiles_are_too_big_to_read_is_refused")
+{
+    // A small tiled TIFF, its header then made to promise 8192x8192 tiles: one row of
+    // them would be 2 GB of floats. Refused before anything that size is allocated.
+    test::TempDir dir;
+    OIIO::ImageSpec spec(64, 64, 8, OIIO::TypeDesc::UINT8);
+    spec.tile_width = spec.tile_height = 64;
+    std::vector<float> px(64 * 64 * 8, 0.f);
+    auto out = OIIO::ImageOutput::create(dir / "tiles.tif");
+    REQUIRE(out->open(dir / "tiles.tif", spec));
+    REQUIRE(out->write_image(OIIO::TypeFloat, px.data()));
+    REQUIRE(out->close());
+    std::string bytes;
+    REQUIRE(OIIO::Filesystem::read_text_file(dir / "tiles.tif", bytes));
+    REQUIRE(bytes.substr(0, 2) == "II");  // little-endian, as the entries are read below
+    auto byte = [&](size_t at) { return unsigned(std::uint8_t(bytes[at])); };
+    auto u16 = [&](size_t at) { return byte(at) | byte(at + 1) << 8; };
+    const size_t ifd = u16(4) | size_t(u16(6)) << 16;
+    int patched = 0;
+    for (unsigned k = 0; k < u16(ifd); ++k) {
+        const size_t entry = ifd + 2 + 12 * size_t(k);
+        const unsigned tag = u16(entry);
+        if (tag == 256 || tag == 257 || tag == 322 || tag == 323) {  // width, length, tile width, tile length
+            REQUIRE(u16(entry + 2) == 3);  // SHORT: the value sits in the entry
+            bytes[entry + 8] = char(8192 & 0xff), bytes[entry + 9] = char(8192 >> 8);
+            ++patched;
+        }
+    }
+    REQUIRE(patched == 4);
+    const std::string big = dir.write("big_tiles.tif", bytes);
+    try {
+        read_frame(big);
+        FAIL("the tiles were read");
+    } catch (const Error& e) {
+        CHECK(e.kind() == ErrorKind::input_corrupt);
+        CHECK_MESSAGE(std::string(e.what()).find("big_tiles.tif: tiles of 8192x8192 with 8 channels: a row of them is "
+                                                 "2048 MB, more than the 256 MB read at a time")
+                          != std::string::npos,
+                      std::string(e.what()));
+    }
+}
+
 namespace {
 /// Values a frame can hold, with runs of equal pixels: noise, then flat stretches.
 float sample_value(int x, int y, int c)
