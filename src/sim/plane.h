@@ -44,6 +44,11 @@ public:
     void reset(int width, int height)
     {
         allocate(width, height);
+        zero();
+    }
+    /// Every value zero, the rows' padding too.
+    void zero()
+    {
         if (m_data)
             std::memset(m_data.get(), 0, bytes());
     }

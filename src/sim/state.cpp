@@ -1,34 +1,37 @@
 #include "sim/state.h"
 
+#include "sim/parallel.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
 namespace inkplay::sim {
 
 State::State(int width, int height, Channels ch) : channels(ch)
 {
-    auto planes = [&](std::vector<Plane>& v) {
-        v.clear();
-        for (int c = 0; c < ch.count(); ++c)
-            v.emplace_back(width, height);
-    };
-    s.reset(width, height);
-    planes(ps);
-    for (auto& fi : f)
-        fi.reset(width, height);
-    rho.reset(width, height);
-    ux.reset(width, height);
-    uy.reset(width, height);
-    planes(pf);
-    rho_prev.reset(width, height);
-    rho_trim.reset(width, height);
-    rho_trim.fill(kNeverWet);
-    planes(px);
-    h.reset(width, height);
-    grain.reset(width, height);
-    grain.fill(1.f);  // blank (white) paper until a texture is given (thesis 4.4.3)
-    alum.reset(width, height);
-    pinning.reset(width, height);
-    kappa.reset(width, height);
-    pinned.reset(width, height);
-    deposited.reset(width, height);
+    ps.resize(ch.count());
+    pf.resize(ch.count());
+    px.resize(ch.count());
+    // Every plane allocated, then filled a plane per task on the worker threads: on a
+    // large canvas the first touch of the pages (the kernel zeroing each one it maps)
+    // is most of the start-up, and so it runs on every core.
+    std::vector<std::function<void()>> fills;
+    for_each_plane(*this, [&](const std::string&, Plane& plane) {
+        plane.allocate(width, height);
+        // Blank (white) paper until a texture is given (thesis 4.4.3); never-wet sites.
+        const float value = &plane == &grain ? 1.f : &plane == &rho_trim ? kNeverWet : 0.f;
+        fills.push_back([&plane, value] {
+            plane.zero();
+            if (value != 0.f)
+                plane.fill(value);
+        });
+    });
+    for_each_mask(*this, [&](const std::string&, MaskPlane& mask) {
+        mask.allocate(width, height);
+        fills.push_back([&mask] { mask.zero(); });
+    });
+    parallel_for_index(fills.size(), [&](size_t i) { fills[i](); });
 }
 
 size_t State::bytes_per_site(Channels ch)
