@@ -31,6 +31,29 @@ std::vector<OutputChannel> channels(std::array<sim::Plane, 4>& p)
 {
     return {{"R", &p[0]}, {"G", &p[1]}, {"B", &p[2]}, {"A", &p[3]}};
 }
+
+/// Writes `px` (interleaved floats) with OIIO as `spec` describes; returns the path.
+std::string write_with_oiio(const std::string& path, const OIIO::ImageSpec& spec, const std::vector<float>& px)
+{
+    auto out = OIIO::ImageOutput::create(path);
+    REQUIRE(out);
+    REQUIRE(out->open(path, spec));
+    REQUIRE(out->write_image(OIIO::TypeFloat, px.data()));
+    REQUIRE(out->close());
+    return path;
+}
+
+/// read_frame(path) must fail with Error(input_corrupt) saying `text`.
+void expect_refused(const std::string& path, const ReadOptions& options, const std::string& text)
+{
+    try {
+        read_frame(path, options);
+        FAIL("no error for " << path);
+    } catch (const Error& e) {
+        CHECK(e.kind() == ErrorKind::input_corrupt);
+        CHECK_MESSAGE(std::string(e.what()).find(text) != std::string::npos, std::string(e.what()));
+    }
+}
 }  // namespace
 
 TEST_CASE("compression_names_are_checked_per_format")
@@ -121,44 +144,24 @@ TEST_CASE("a_frame_of_another_size_is_refused_from_its_header")
     std::vector<float> px(64 * 48 * 4);
     for (size_t i = 0; i < px.size(); ++i)
         px[i] = float((i * 2654435761u) % 1000) / 1000.f;  // noise: the pixel data is most of the file
-    auto out = OIIO::ImageOutput::create(dir / "whole.exr");
-    REQUIRE(out->open(dir / "whole.exr", spec));
-    REQUIRE(out->write_image(OIIO::TypeFloat, px.data()));
-    REQUIRE(out->close());
+    const std::string whole = write_with_oiio(dir / "whole.exr", spec, px);
     std::string bytes;
-    REQUIRE(OIIO::Filesystem::read_text_file(dir / "whole.exr", bytes));
+    REQUIRE(OIIO::Filesystem::read_text_file(whole, bytes));
     const std::string cut = dir.write("cut.exr", bytes.substr(0, bytes.size() / 2));
     ReadOptions sequence;
     sequence.width = 64, sequence.height = 40;
-    try {
-        read_frame(cut, sequence);
-        FAIL("a frame of another size was read");
-    } catch (const Error& e) {
-        CHECK(e.kind() == ErrorKind::input_corrupt);
-        CHECK_MESSAGE(std::string(e.what()).find("cut.exr: frame is 64x48 but the sequence is 64x40") != std::string::npos,
-                      std::string(e.what()));
-    }
+    expect_refused(cut, sequence, "cut.exr: frame is 64x48 but the sequence is 64x40");
     sequence.height = 48;
     CHECK_THROWS_AS(read_frame(cut, sequence), Error);  // the right size: now the cut data is the error
-    CHECK(read_frame(dir / "whole.exr", sequence).height == 48);
+    CHECK(read_frame(whole, sequence).height == 48);
 }
 
 TEST_CASE("a_header_with_absurd_channel_counts_is_refused")
 {
     test::TempDir dir;
     OIIO::ImageSpec spec(2, 1, kMaxChannels + 1, OIIO::TypeDesc::HALF);
-    std::vector<float> px(2 * (kMaxChannels + 1), 0.f);
-    auto out = OIIO::ImageOutput::create(dir / "many.exr");
-    REQUIRE(out->open(dir / "many.exr", spec));
-    REQUIRE(out->write_image(OIIO::TypeFloat, px.data()));
-    REQUIRE(out->close());
-    try {
-        read_frame(dir / "many.exr");
-        FAIL("1025 channels were read");
-    } catch (const Error& e) {
-        CHECK_MESSAGE(std::string(e.what()).find("many.exr: absurd channel count 1025; limit 1024") != std::string::npos,
-                      std::string(e.what()));
-    }
+    const std::string many = write_with_oiio(dir / "many.exr", spec, std::vector<float>(2 * (kMaxChannels + 1), 0.f));
+    expect_refused(many, {}, "many.exr: absurd channel count 1025; limit 1024");
 }
 
 TEST_CASE("a_header_whose_rows_of_tiles_are_too_big_to_read_is_refused")
@@ -168,13 +171,9 @@ TEST_CASE("a_header_whose_rows_of_tiles_are_too_big_to_read_is_refused")
     test::TempDir dir;
     OIIO::ImageSpec spec(64, 64, 8, OIIO::TypeDesc::UINT8);
     spec.tile_width = spec.tile_height = 64;
-    std::vector<float> px(64 * 64 * 8, 0.f);
-    auto out = OIIO::ImageOutput::create(dir / "tiles.tif");
-    REQUIRE(out->open(dir / "tiles.tif", spec));
-    REQUIRE(out->write_image(OIIO::TypeFloat, px.data()));
-    REQUIRE(out->close());
     std::string bytes;
-    REQUIRE(OIIO::Filesystem::read_text_file(dir / "tiles.tif", bytes));
+    REQUIRE(OIIO::Filesystem::read_text_file(write_with_oiio(dir / "tiles.tif", spec, std::vector<float>(64 * 64 * 8)),
+                                             bytes));
     REQUIRE(bytes.substr(0, 2) == "II");  // little-endian, as the entries are read below
     auto byte = [&](size_t at) { return unsigned(std::uint8_t(bytes[at])); };
     auto u16 = [&](size_t at) { return byte(at) | byte(at + 1) << 8; };
@@ -190,17 +189,9 @@ TEST_CASE("a_header_whose_rows_of_tiles_are_too_big_to_read_is_refused")
         }
     }
     REQUIRE(patched == 4);
-    const std::string big = dir.write("big_tiles.tif", bytes);
-    try {
-        read_frame(big);
-        FAIL("the tiles were read");
-    } catch (const Error& e) {
-        CHECK(e.kind() == ErrorKind::input_corrupt);
-        CHECK_MESSAGE(std::string(e.what()).find("big_tiles.tif: tiles of 8192x8192 with 8 channels: a row of them is "
-                                                 "2048 MB, more than the 256 MB read at a time")
-                          != std::string::npos,
-                      std::string(e.what()));
-    }
+    expect_refused(dir.write("big_tiles.tif", bytes), {},
+                   "big_tiles.tif: tiles of 8192x8192 with 8 channels: a row of them is 2048 MB, more than the 256 MB "
+                   "read at a time");
 }
 
 namespace {
@@ -268,12 +259,7 @@ TEST_CASE("frames_read_in_bands_equal_oiios_whole_image_read")
             for (int x = 0; x < l.w; ++x)
                 for (int c = 0; c < 5; ++c)  // alpha 1: no unpremultiplication to compare
                     px[(size_t(y) * l.w + x) * 5 + c] = c == 3 ? 1.f : sample_value(x, y, c) + (c == 4 ? 0.5f : 0.f);
-        {
-            auto out = OIIO::ImageOutput::create(dir / l.name);
-            REQUIRE(out->open(dir / l.name, spec));
-            REQUIRE(out->write_image(OIIO::TypeFloat, px.data()));
-            REQUIRE(out->close());
-        }
+        write_with_oiio(dir / l.name, spec, px);
         int w = 0, h = 0, nch = 0;
         const std::vector<float> want = oiio_display_pixels(dir / l.name, w, h, nch);
         const RawFrame frame = read_frame(dir / l.name);
