@@ -7,6 +7,7 @@
 #include "cli/param_listing.h"
 #include "common/error.h"
 #include "io/sequence.h"
+#include "sim/plane.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -128,8 +129,12 @@ int main(int argc, const char** argv)
     // glibc would give each back to the kernel (munmap, heap trim) and fault it in
     // again, zero page by zero page, next frame: a third of a frame's time at HD.
     // Keep freed memory in the heap for the next frame instead.
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum: planes up to 32 MB from the heap
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum: buffers up to 32 MB from the heap
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    // Planes are kept apart, by size, for the next frame's planes of that size: in the
+    // heap, freed planes were split up by small allocations and the heap grew past the
+    // live planes (~25 MB at 720x576). A run needs the same few sizes all along.
+    sim::keep_freed_planes(size_t(8) << 30);
     try {
         return run(argc, argv);
     } catch (const Error& e) {

@@ -16,6 +16,19 @@ namespace inkplay::sim {
 /// on transparent huge pages where the kernel offers them (madvise mode): a fault
 /// per 2 MB instead of per 4 KB on first touch. Throws std::bad_alloc.
 void* allocate_plane_memory(size_t bytes, size_t alignment);
+/// Frees memory from allocate_plane_memory(bytes, alignment), or keeps it for the next
+/// plane of that size (keep_freed_planes).
+void release_plane_memory(void* p, size_t bytes, size_t alignment);
+/// Keeps freed planes of 1 MB and more, up to `bytes` in all, for the next plane of the
+/// same size (0, the default, keeps none and frees what is kept). A run allocates the
+/// same few sizes frame after frame (pixels, stamp, render): a kept block costs no
+/// page faults, and a plane never goes back to the heap to be split up by small
+/// allocations (which made a 720x576 run's heap grow ~25 MB past its live planes).
+/// Returns the limit set: 0 under AddressSanitizer, which is to see every use of a
+/// freed plane.
+size_t keep_freed_planes(size_t bytes);
+/// Bytes of freed planes kept now.
+size_t kept_plane_bytes();
 
 template <typename T> class PlaneT {
 public:
@@ -60,9 +73,9 @@ public:
         const size_t per_row = alignment / sizeof(T);
         m_stride = (size_t(width) + per_row - 1) / per_row * per_row;
         m_data.reset();
-        if (width > 0 && height > 0) {
-            m_data.reset(static_cast<T*>(allocate_plane_memory(bytes(), alignment)));
-        }
+        if (width > 0 && height > 0)
+            m_data = std::unique_ptr<T[], Free>(static_cast<T*>(allocate_plane_memory(bytes(), alignment)),
+                                                Free{bytes()});
     }
     void fill(T value)
     {
@@ -84,7 +97,8 @@ public:
 
 private:
     struct Free {
-        void operator()(T* p) const { std::free(p); }
+        size_t bytes = 0;  ///< what was allocated: the plane's size may change first
+        void operator()(T* p) const { release_plane_memory(p, bytes, alignment); }
     };
     int m_width = 0;
     int m_height = 0;
