@@ -125,16 +125,16 @@ int run(int argc, const char** argv)
 
 int main(int argc, const char** argv)
 {
-    // Every frame allocates and frees the same large buffers (pixels, stamp, render).
-    // glibc would give each back to the kernel (munmap, heap trim) and fault it in
-    // again, zero page by zero page, next frame: a third of a frame's time at HD.
-    // Keep freed memory in the heap for the next frame instead.
+    // Every frame allocates and frees the same large buffers (pixels, stamp, render,
+    // the bands read and written). glibc would give each back to the kernel (munmap,
+    // heap trim) and fault it in again, zero page by zero page, next frame: a third of
+    // a frame's time at HD. Freed planes are kept apart, by size, for the next frame's
+    // planes of that size (in the heap they were split up by small allocations and the
+    // heap grew ~25 MB past the live planes at 720x576); the other buffers stay in the
+    // heap for the next frame.
+    sim::keep_freed_planes(size_t(8) << 30);
     mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum: buffers up to 32 MB from the heap
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    // Planes are kept apart, by size, for the next frame's planes of that size: in the
-    // heap, freed planes were split up by small allocations and the heap grew past the
-    // live planes (~25 MB at 720x576). A run needs the same few sizes all along.
-    sim::keep_freed_planes(size_t(8) << 30);
     try {
         return run(argc, argv);
     } catch (const Error& e) {

@@ -78,8 +78,9 @@ constexpr size_t kMaxBandBytes = size_t(256) << 20;
 /// interleaved pixels starting at display column `display_x`. Display pixels outside
 /// the data window are never handed over; every value handed over is checked finite.
 /// `begin()` runs once, after the first band has been read and before any row is handed
-/// over: a header that promises a huge frame over missing pixel data fails before
-/// anything is allocated for the frame.
+/// over (or at once when no part of the data window lies in the display window): a
+/// header that promises a huge frame over missing pixel data fails before anything is
+/// allocated for the frame.
 template <typename Begin, typename TakeRow>
 void read_display_rows(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, const std::string& path, Begin&& begin,
                        TakeRow&& take)
@@ -87,8 +88,10 @@ void read_display_rows(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, const 
     const int nch = spec.nchannels;
     const int x0 = std::max(spec.x, spec.full_x), x1 = std::min(spec.x + spec.width, spec.full_x + spec.full_width);
     const int y0 = std::max(spec.y, spec.full_y), y1 = std::min(spec.y + spec.height, spec.full_y + spec.full_height);
-    if (x0 >= x1 || y0 >= y1)
+    if (x0 >= x1 || y0 >= y1) {
+        begin();
         return;
+    }
     const size_t row_bytes = size_t(spec.width) * nch * sizeof(float);
     const int rows = int(std::clamp<size_t>(kBandBytes / row_bytes, 1, kBandRows));
     // Tiled files are read in whole rows of tiles, which start at the data window's top.
@@ -214,8 +217,6 @@ RawFrame read_frame(const std::string& path, const ReadOptions& options)
                 out[x] = px[size_t(x) * nch + ch];
         }
     });
-    if (wanted.empty())  // no part of the data window lies in the display window
-        allocate_planes();
     in->close();
 
     // EXR is always associated; a TIFF says so unless it reports unassociated alpha.
@@ -230,17 +231,14 @@ sim::Plane read_gray(const std::string& path)
     OIIO::ImageSpec spec;
     auto in = open_checked(path, 0, kMaxFramePixels, spec);
     sim::Plane out;
-    auto allocate_plane = [&] { out = display_plane(spec); };
     const int nch = spec.nchannels;
-    read_display_rows(*in, spec, path, allocate_plane, [&](int y, int x0, const float* px, int count) {
+    read_display_rows(*in, spec, path, [&] { out = display_plane(spec); }, [&](int y, int x0, const float* px, int count) {
         float* row = out.row(y) + x0;
         for (int x = 0; x < count; ++x) {
             const float* p = px + size_t(x) * nch;
             row[x] = nch >= 3 ? 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2] : p[0];
         }
     });
-    if (out.width() == 0)  // no part of the data window lies in the display window
-        allocate_plane();
     return out;
 }
 

@@ -227,8 +227,8 @@ std::vector<float> oiio_display_pixels(const std::string& path, int& w, int& h, 
 
 TEST_CASE("frames_read_in_bands_equal_oiios_whole_image_read")
 {
-    // Taller than a band, data windows inside and around the display window, scanline
-    // and tiled (tiles that do not divide the window), half and float.
+    // Taller than a band, data windows inside, around and apart from the display
+    // window, scanline and tiled (tiles that do not divide the window), half and float.
     struct Layout {
         const char* name;
         OIIO::TypeDesc type;
@@ -240,6 +240,7 @@ TEST_CASE("frames_read_in_bands_equal_oiios_whole_image_read")
         {"around.exr", OIIO::TypeDesc::FLOAT, -3, -70, 70, 250, 0},
         {"tiled.exr", OIIO::TypeDesc::HALF, 2, -5, 55, 140, 48},
         {"tiled.tif", OIIO::TypeDesc::UINT16, 0, 0, 61, 150, 32},
+        {"apart.exr", OIIO::TypeDesc::HALF, 70, 10, 20, 30, 0},  // all outside: a frame of zeros
     };
     test::TempDir dir;
     for (const Layout& l : layouts) {
