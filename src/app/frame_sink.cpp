@@ -66,12 +66,9 @@ std::string FrameSink::write(Captured frame) const
 {
     auto& rgba = frame.image.rgba;
     m_colour.convert({&rgba[0], &rgba[1], &rgba[2]}, m_colour.working_space(), m_output_space);
-    if (m_premultiply)
-        for (int y = 0; y < rgba[3].height(); ++y)
-            for (int c = 0; c < 3; ++c)
-                for (int x = 0; x < rgba[3].width(); ++x)
-                    rgba[c].row(y)[x] *= rgba[3].row(y)[x];
-    std::vector<io::OutputChannel> channels = {{"R", &rgba[0]}, {"G", &rgba[1]}, {"B", &rgba[2]}, {"A", &rgba[3]}};
+    const sim::Plane* alpha = m_premultiply ? &rgba[3] : nullptr;  // premultiplied as it is written
+    std::vector<io::OutputChannel> channels = {
+        {"R", &rgba[0], alpha}, {"G", &rgba[1], alpha}, {"B", &rgba[2], alpha}, {"A", &rgba[3]}};
     for (const auto& layer : frame.layers)
         for (size_t c = 0; c < layer.planes.size(); ++c)
             channels.push_back({layer.name + "." + layer.channels[c], layer.planes[c]});

@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/strutil.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -21,27 +22,37 @@ ParamDef real(std::string name, std::string def, Range range, std::string group,
               std::string why = {}, int arity = 1)
 {
     return {std::move(name), ParamType::real, arity, std::move(def), std::move(range), {},
-            std::move(group), std::move(desc), std::move(why)};
+            std::move(group), std::move(desc), std::move(why), {}};
 }
 ParamDef integer(std::string name, std::string def, Range range, std::string group, std::string desc,
                  std::string why = {}, int arity = 1)
 {
     return {std::move(name), ParamType::integer, arity, std::move(def), std::move(range), {},
-            std::move(group), std::move(desc), std::move(why)};
+            std::move(group), std::move(desc), std::move(why), {}};
 }
 ParamDef boolean(std::string name, std::string def, std::string group, std::string desc)
 {
-    return {std::move(name), ParamType::boolean, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}};
+    return {std::move(name), ParamType::boolean, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}, {}};
 }
 ParamDef text(std::string name, std::string def, std::string group, std::string desc)
 {
-    return {std::move(name), ParamType::text, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}};
+    return {std::move(name), ParamType::text, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}, {}};
 }
 ParamDef choice(std::string name, std::string def, std::vector<std::string> choices, std::string group,
-                std::string desc)
+                std::string desc, std::vector<std::string> leveled = {})
 {
     return {std::move(name), ParamType::choice, 1, std::move(def), {}, std::move(choices),
-            std::move(group), std::move(desc), {}};
+            std::move(group), std::move(desc), {}, std::move(leveled)};
+}
+
+/// One of the choices, or one of those that take a level with a level 1-9 ("zip:3").
+bool is_choice(const ParamDef& def, const std::string& value)
+{
+    const size_t colon = value.find(':');
+    const auto& names = colon == std::string::npos ? def.choices : def.leveled;
+    if (std::find(names.begin(), names.end(), value.substr(0, colon)) == names.end())
+        return false;
+    return colon == std::string::npos || (value.size() == colon + 2 && value[colon + 1] >= '1' && value[colon + 1] <= '9');
 }
 
 std::vector<ParamDef> make_table()
@@ -57,7 +68,9 @@ std::vector<ParamDef> make_table()
              "output pattern when no -o is given; every step is saved, numbered from 0"),
         choice("compression", "auto",
                {"auto", "none", "lzw", "zip", "jpeg", "zips", "piz", "dwaa", "dwab", "rle"}, io,
-               "TIFF: none lzw zip jpeg; EXR: none zip zips piz dwaa dwab rle; auto = none for TIFF, zip for EXR"),
+               "TIFF: none lzw zip jpeg; EXR: none zip zips piz dwaa dwab rle; zip and zips take a deflate level "
+               "1-9 (zip:9 smallest); auto = none for TIFF, zip:3 for EXR",
+               {"zip", "zips"}),
         choice("outputDataType", "auto", {"auto", "uint8", "uint16", "half", "float"}, io,
                "pixel type written; auto = uint8 for TIFF (thesis), half for EXR"),
         text("inputLayer", "", io, "EXR layer to read the colour from (e.g. diffuse: diffuse.R ... diffuse.A)"),
@@ -221,8 +234,13 @@ std::optional<std::string> suggest_param(std::string_view key)
 
 std::string describe_range(const ParamDef& def)
 {
-    if (def.type == ParamType::choice)
-        return OIIO::Strutil::join(def.choices, "|");
+    if (def.type == ParamType::choice) {
+        std::vector<std::string> shown;
+        for (const auto& c : def.choices)
+            shown.push_back(std::find(def.leveled.begin(), def.leveled.end(), c) == def.leveled.end() ? c
+                                                                                                    : c + "[:1-9]");
+        return OIIO::Strutil::join(shown, "|");
+    }
     if (def.type == ParamType::boolean)
         return "true|false";
     if (def.type == ParamType::text)
@@ -265,11 +283,7 @@ std::optional<std::string> validate(const ParamDef& def, const std::vector<std::
         case ParamType::text:
             break;
         case ParamType::choice: {
-            const std::string lv = OIIO::Strutil::lower(v);
-            bool known = false;
-            for (const auto& c : def.choices)
-                known |= (c == lv);
-            if (!known)
+            if (!is_choice(def, OIIO::Strutil::lower(v)))
                 return format("'{}' is not one of {}", v, describe_range(def));
             break;
         }

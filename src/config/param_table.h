@@ -32,6 +32,7 @@ struct ParamDef {
     std::string group;       ///< section of `inkplay -c`
     std::string description; ///< one line
     std::string why_default; ///< for unpublished values: why this default
+    std::vector<std::string> leveled;  ///< choice only: choices that also take a level 1-9, as in zip:3
 };
 
 const std::vector<ParamDef>& param_table();

@@ -33,17 +33,26 @@ FileFormat format_of(const std::string& path)
     return FileFormat::other;
 }
 
+/// EXR's default: zlib's levels 1-3 use its fast matcher, 4-9 its lazy one. Level 3
+/// against OpenEXR's default 4, measured while the simulation runs: a 720x576 demo
+/// frame written in 13.9 ms instead of 18.9, a 1920x1080 one in 50 instead of 69, for
+/// files ~7 % larger (the demo's 80 frames). On a two-core farm node the writer's time
+/// comes out of the simulation's.
+constexpr const char* kExrZip = "zip:3";
+
 std::string resolve_compression(const std::string& requested, const std::string& path)
 {
     const FileFormat f = format_of(path);
     if (requested == "auto")
-        return f == FileFormat::exr ? "zip" : "none";
+        return f == FileFormat::exr ? kExrZip : "none";
     static const std::vector<std::string> tiff = {"none", "lzw", "zip", "jpeg"};
     static const std::vector<std::string> exr = {"none", "zip", "zips", "piz", "dwaa", "dwab", "rle"};
     const auto& known = f == FileFormat::exr ? exr : tiff;
     if (f == FileFormat::other)
         return requested;
-    if (std::find(known.begin(), known.end(), requested) == known.end())
+    // zip:N and zips:N (deflate level N, 1-9; the parameter table checks N)
+    const std::string name = requested.substr(0, requested.find(':'));
+    if (std::find(known.begin(), known.end(), name) == known.end())
         throw Error(ErrorKind::config, format("compression '{}' is not available for {} (use one of: {})", requested,
                                               path, OIIO::Strutil::join(known, ", ")));
     return requested;
@@ -140,8 +149,14 @@ bool write_bands(OIIO::ImageOutput& out, const std::vector<OutputChannel>& chann
             float* interleaved = halves ? row.get() : float_band.get() + (y - y0) * row_values;
             for (size_t c = 0; c < nch; ++c) {
                 const float* plane_row = channels[c].plane->row(y);
-                for (int x = 0; x < w; ++x)
-                    interleaved[x * nch + c] = plane_row[x];
+                if (const sim::Plane* times = channels[c].times) {
+                    const float* times_row = times->row(y);
+                    for (int x = 0; x < w; ++x)
+                        interleaved[x * nch + c] = plane_row[x] * times_row[x];
+                } else {
+                    for (int x = 0; x < w; ++x)
+                        interleaved[x * nch + c] = plane_row[x];
+                }
             }
             if (halves)
                 floats_to_halves(interleaved, half_band.get() + (y - y0) * row_values, row_values);

@@ -14,6 +14,7 @@ namespace inkplay::io {
 struct OutputChannel {
     std::string name;         ///< "R", "A", "water.Y", "velocity.x" ...
     const sim::Plane* plane;
+    const sim::Plane* times = nullptr;  ///< written as plane x times (colour premultiplied by alpha)
 };
 
 struct WriteOptions {
@@ -27,7 +28,8 @@ enum class FileFormat { tiff, exr, other };
 FileFormat format_of(const std::string& path);
 
 /// The compression to write `path` with; "auto" gives none for TIFF (thesis) and
-/// zip for EXR. A name the format does not know is an Error(config), never zip.
+/// zip at deflate level 3 for EXR (see kExrZip). zip and zips take a level, as in
+/// zip:9. A name the format does not know is an Error(config), never zip.
 std::string resolve_compression(const std::string& requested, const std::string& path);
 /// The pixel type; "auto" gives uint8 for TIFF (thesis) and half for EXR.
 std::string resolve_data_type(const std::string& requested, const std::string& path);

@@ -126,3 +126,14 @@ def test_compression_names_are_validated_not_silently_zip(tmp):
                          "--set", "simStepExit=1")
         assert rc == 0, err
         assert read_image(str(tmp / ("e_" + comp + ".0001.exr")))[1].get_string_attribute("compression") == comp
+    rc, _, err = run(tmp / "s.tif", "-o", tmp / "z.#.exr", "--set", "compression=zip:0", "--set", "simStepExit=1")
+    assert rc == 78 and "compression: 'zip:0' is not one of" in err and "zip[:1-9]" in err
+    for level in ("1", "9"):  # a deflate level, and the default's
+        rc, _, err = run(tmp / "s.tif", "-o", tmp / ("z" + level + ".#.exr"), "--set", "compression=zip:" + level,
+                         "--set", "simStepExit=1")
+        assert rc == 0, err
+    rc, _, err = run(tmp / "s.tif", "-o", tmp / "auto.#.exr", "--set", "simStepExit=1")
+    assert rc == 0, err
+    px = {name: read_image(str(tmp / (name + ".0001.exr"))) for name in ("z1", "z9", "auto")}
+    assert all(spec.get_string_attribute("compression") == "zip" for _, spec in px.values())
+    assert (px["z1"][0] == px["z9"][0]).all() and (px["auto"][0] == px["z9"][0]).all()

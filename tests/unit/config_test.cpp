@@ -70,6 +70,20 @@ TEST_CASE("every_default_passes_its_own_validation_and_names_are_unique")
     }
 }
 
+TEST_CASE("zip_compression_takes_a_deflate_level_other_choices_do_not")
+{
+    const ParamDef* compression = find_param("compression");
+    REQUIRE(compression);
+    for (const char* ok : {"zip", "zip:1", "zip:9", "zips:3", "lzw", "ZIP:2"})
+        CHECK_MESSAGE(!validate(*compression, {ok}), ok);
+    for (const char* bad : {"zip:0", "zip:10", "zip:", "zip:a", "lzw:3", "piz:3", ":3", "zip:3:3"})
+        CHECK_MESSAGE(validate(*compression, {bad}), bad);
+    CHECK(describe_range(*compression).find("|zip[:1-9]|") != std::string::npos);
+    const ParamDef* data_type = find_param("outputDataType");
+    REQUIRE(data_type);
+    CHECK(validate(*data_type, {"half:3"}));
+}
+
 TEST_CASE("a_thesis_config_file_parses")
 {
     test::TempDir dir;

@@ -12,6 +12,8 @@
 
 #include <Imath/half.h>
 
+#include <map>
+
 using namespace inkplay;
 using namespace inkplay::io;
 
@@ -59,7 +61,10 @@ void expect_refused(const std::string& path, const ReadOptions& options, const s
 TEST_CASE("compression_names_are_checked_per_format")
 {
     CHECK(resolve_compression("auto", "a.tif") == "none");
-    CHECK(resolve_compression("auto", "a.exr") == "zip");
+    CHECK(resolve_compression("auto", "a.exr") == "zip:3");
+    CHECK(resolve_compression("zip:9", "a.exr") == "zip:9");
+    CHECK(resolve_compression("zip:1", "a.tif") == "zip:1");
+    CHECK_THROWS_AS(resolve_compression("zips:3", "a.tif"), Error);
     CHECK(resolve_compression("lzw", "a.tiff") == "lzw");
     CHECK(resolve_compression("dwaa", "a.exr") == "dwaa");
     CHECK_THROWS_AS(resolve_compression("piz", "a.tif"), Error);
@@ -295,24 +300,60 @@ TEST_CASE("frames_written_in_bands_read_back_as_written")
             for (int x = 0; x < w; ++x)
                 p[c].at(x, y) = sample_value(x, y, c);
     }
-    for (const char* type : {"half", "float"}) {
-        CAPTURE(type);
-        WriteOptions o;
-        o.compression = "zip";
-        o.data_type = type;
-        write_frame_atomic(dir / "b.exr", channels(p), o);
-        auto in = OIIO::ImageInput::open(dir / "b.exr");
-        REQUIRE(in);
-        std::vector<float> back(size_t(w) * h * 4);
-        REQUIRE(in->read_image(0, 0, 0, 4, OIIO::TypeFloat, back.data()));
-        size_t differ = 0;
+    for (const char* type : {"half", "float"})
+        for (bool premultiplied : {false, true}) {
+            CAPTURE(type);
+            CAPTURE(premultiplied);
+            WriteOptions o;
+            o.compression = "zip";
+            o.data_type = type;
+            auto written = channels(p);
+            if (premultiplied)  // colour written times alpha
+                for (int c = 0; c < 3; ++c)
+                    written[c].times = &p[3];
+            write_frame_atomic(dir / "b.exr", written, o);
+            auto in = OIIO::ImageInput::open(dir / "b.exr");
+            REQUIRE(in);
+            std::vector<float> back(size_t(w) * h * 4);
+            REQUIRE(in->read_image(0, 0, 0, 4, OIIO::TypeFloat, back.data()));
+            size_t differ = 0;
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x)
+                    for (int c = 0; c < 4; ++c) {
+                        const float v = premultiplied && c < 3 ? p[c].at(x, y) * p[3].at(x, y) : p[c].at(x, y);
+                        const float want = std::string(type) == "half" ? float(Imath::half(v)) : v;
+                        differ += back[(size_t(y) * w + x) * 4 + c] != want;
+                    }
+            CHECK(differ == 0);
+        }
+}
+
+TEST_CASE("zip_levels_reach_the_file_and_read_back_alike")
+{
+    test::TempDir dir;
+    const int w = 64, h = 64;
+    std::array<sim::Plane, 4> p;
+    for (int c = 0; c < 4; ++c) {
+        p[c].reset(w, h);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
-                for (int c = 0; c < 4; ++c) {
-                    const float v = p[c].at(x, y);
-                    const float want = std::string(type) == "half" ? float(Imath::half(v)) : v;
-                    differ += back[(size_t(y) * w + x) * 4 + c] != want;
-                }
-        CHECK(differ == 0);
+                p[c].at(x, y) = sample_value(x, y, c);
     }
+    std::map<std::string, std::vector<float>> pixels;
+    std::map<std::string, uintmax_t> bytes;
+    for (const char* level : {"zip:1", "zip:9"}) {
+        WriteOptions o;
+        o.compression = level;
+        o.data_type = "half";
+        const std::string path = dir / (std::string(level).substr(4) + ".exr");
+        write_frame_atomic(path, channels(p), o);
+        bytes[level] = OIIO::Filesystem::file_size(path);
+        auto in = OIIO::ImageInput::open(path);
+        REQUIRE(in);
+        CHECK(in->spec().get_string_attribute("compression") == "zip");
+        pixels[level].resize(size_t(w) * h * 4);
+        REQUIRE(in->read_image(0, 0, 0, 4, OIIO::TypeFloat, pixels[level].data()));
+    }
+    CHECK(bytes["zip:9"] < bytes["zip:1"]);  // the level was used, not dropped
+    CHECK(pixels["zip:1"] == pixels["zip:9"]);
 }
