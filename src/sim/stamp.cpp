@@ -1,8 +1,11 @@
 #include "sim/stamp.h"
 
 #include "sim/math.h"
+#include "sim/parallel.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace inkplay::sim {
 
@@ -12,50 +15,93 @@ Stamp::Stamp(int width, int height, Channels ch) : water(width, height)
         conc.emplace_back(width, height);
 }
 
+namespace {
+
+constexpr int kRowsPerBand = 16;
+
+/// Runs row(y) for every row of an h-row frame, bands of rows on the worker threads
+/// (each row is written by one call only, so the result does not depend on them).
+template <typename Row>
+void for_each_row(int h, Row&& row)
+{
+    parallel_for_index(size_t((h + kRowsPerBand - 1) / kRowsPerBand), [&](size_t band) {
+        const int y0 = int(band) * kRowsPerBand;
+        for (int y = y0; y < std::min(h, y0 + kRowsPerBand); ++y)
+            row(y);
+    });
+}
+
+/// Row y of the alpha the frame deposits with (thesis 4.3.1's rules).
+void alpha_row(const FramePixels& frame, const StampRules& rules, int y, float* a)
+{
+    const int w = frame.rgb[0].width();
+    const float* r = frame.rgb[0].row(y);
+    const float* g = frame.rgb[1].row(y);
+    const float* b = frame.rgb[2].row(y);
+    for (int x = 0; x < w; ++x) {
+        float v = 1.f;
+        if (rules.alpha_from_image) {
+            v = clampf(std::max({r[x], g[x], b[x]}), 0.f, 1.f);
+        } else if (rules.masking_colour) {
+            const auto& m = *rules.masking_colour;
+            auto byte = [](float f) { return (int)std::lround(clampf(f, 0.f, 1.f) * 255.f); };
+            v = (byte(r[x]) == m[0] && byte(g[x]) == m[1] && byte(b[x]) == m[2]) ? 0.f : 1.f;
+        } else if (frame.alpha) {
+            v = clampf(frame.alpha->row(y)[x], 0.f, 1.f);
+        }
+        a[x] = rules.invert_alpha ? 1.f - v : v;
+    }
+}
+
+}  // namespace
+
 Plane resolve_alpha(const FramePixels& frame, const StampRules& rules)
 {
     const int w = frame.rgb[0].width(), h = frame.rgb[0].height();
-    Plane alpha(w, h);
-    for (int y = 0; y < h; ++y) {
-        const float* r = frame.rgb[0].row(y);
-        const float* g = frame.rgb[1].row(y);
-        const float* b = frame.rgb[2].row(y);
-        float* a = alpha.row(y);
-        for (int x = 0; x < w; ++x) {
-            float v = 1.f;
-            if (rules.alpha_from_image) {
-                v = clampf(std::max({r[x], g[x], b[x]}), 0.f, 1.f);
-            } else if (rules.masking_colour) {
-                const auto& m = *rules.masking_colour;
-                auto byte = [](float f) { return (int)std::lround(clampf(f, 0.f, 1.f) * 255.f); };
-                v = (byte(r[x]) == m[0] && byte(g[x]) == m[1] && byte(b[x]) == m[2]) ? 0.f : 1.f;
-            } else if (frame.alpha) {
-                v = clampf(frame.alpha->row(y)[x], 0.f, 1.f);
-            }
-            a[x] = rules.invert_alpha ? 1.f - v : v;
-        }
-    }
+    Plane alpha(w, h, Plane::Uninitialized{});  // every site written below (padding unread)
+    for_each_row(h, [&](int y) { alpha_row(frame, rules, y, alpha.row(y)); });
     return alpha;
 }
 
 Stamp build_stamp(const FramePixels& frame, const StampRules& rules, Channels ch)
 {
     const int w = frame.rgb[0].width(), h = frame.rgb[0].height();
-    Stamp stamp(w, h, ch);
-    const Plane alpha = resolve_alpha(frame, rules);
-    for (int y = 0; y < h; ++y) {
-        const float* a = alpha.row(y);
+    // Every site of every plane is written below; deposit() reads no padding.
+    Stamp stamp;
+    stamp.water = Plane(w, h, Plane::Uninitialized{});
+    for (int c = 0; c < ch.count(); ++c)
+        stamp.conc.emplace_back(w, h, Plane::Uninitialized{});
+    for_each_row(h, [&](int y) {
+        std::vector<float> alpha(static_cast<size_t>(w));  // (a row: cheap next to the row's work)
+        float* a = alpha.data();
+        alpha_row(frame, rules, y, a);
         float* water = stamp.water.row(y);
-        for (int x = 0; x < w; ++x) {
-            water[x] = frame.water ? std::max(frame.water->row(y)[x], 0.f)
-                                   : a[x] * rules.water_amount;
-            for (int c = 0; c < 3 && c < ch.pigments; ++c)  // thesis eq. 6: CMY = 1 - RGB
-                stamp.conc[c].row(y)[x] = clampf(1.f - frame.rgb[c].row(y)[x], 0.f, 1.f);
-            stamp.conc[ch.glue()].row(y)[x] =
-                frame.glue ? std::max(frame.glue->row(y)[x], 0.f) : rules.glue_amount;
-            stamp.conc[ch.alpha()].row(y)[x] = a[x];
+        if (frame.water) {
+            const float* layer = frame.water->row(y);
+            for (int x = 0; x < w; ++x)
+                water[x] = std::max(layer[x], 0.f);
+        } else {
+            for (int x = 0; x < w; ++x)
+                water[x] = a[x] * rules.water_amount;
         }
-    }
+        for (int c = 0; c < 3 && c < ch.pigments; ++c) {  // thesis eq. 6: CMY = 1 - RGB
+            const float* rgb = frame.rgb[c].row(y);
+            float* conc = stamp.conc[c].row(y);
+            for (int x = 0; x < w; ++x)
+                conc[x] = clampf(1.f - rgb[x], 0.f, 1.f);
+        }
+        for (int c = 3; c < ch.pigments; ++c)  // pigments past CMY: none in a frame
+            std::fill(stamp.conc[c].row(y), stamp.conc[c].row(y) + w, 0.f);
+        float* glue = stamp.conc[ch.glue()].row(y);
+        if (frame.glue) {
+            const float* layer = frame.glue->row(y);
+            for (int x = 0; x < w; ++x)
+                glue[x] = std::max(layer[x], 0.f);
+        } else {
+            std::fill(glue, glue + w, rules.glue_amount);
+        }
+        std::copy(a, a + w, stamp.conc[ch.alpha()].row(y));
+    });
     return stamp;
 }
 
