@@ -311,10 +311,13 @@ void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, 
                 }
                 const float* from = c == nc ? st.rho.row(yy) : st.pf[c].row(yy);
                 std::copy(from + a, from + b, out + a);
-                if (kept && c < nc)
-                    for (int x = a; x < b; ++x)
+                if (kept && c < nc)  // tile by tile: the sites of a tile that ran, from its copy
+                    for (int x = a; x < b;) {
+                        const int tile_end = std::min(b, (x / row.tile_width + 1) * row.tile_width);
                         if (row.active_at(other_ty, x))
-                            out[x] = edges[c].row(kept_row)[x];
+                            std::copy(edges[c].row(kept_row) + x, edges[c].row(kept_row) + tile_end, out + x);
+                        x = tile_end;
+                    }
             }
         }
     };
