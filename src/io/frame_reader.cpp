@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -73,6 +74,26 @@ constexpr size_t kBandBytes = size_t(32) << 20;
 /// 128 MB).
 constexpr size_t kMaxBandBytes = size_t(256) << 20;
 
+/// Whether no value is NaN or infinite: one branch-free pass that vectorises (the
+/// bad value itself is looked for only when there is one).
+bool all_finite(const float* values, size_t n)
+{
+    int bad = 0;
+    for (size_t i = 0; i < n; ++i)
+        bad |= !(std::fabs(values[i]) <= std::numeric_limits<float>::max());
+    return bad == 0;
+}
+
+/// Channel `ch` of `count` interleaved pixels of `stride` channels into `out`; the
+/// stride as a constant (RGBA, the common case) lets the copy vectorise.
+template <int kStride>
+void take_channel(const float* pixels, int stride, int ch, float* out, int count)
+{
+    const int s = kStride > 0 ? kStride : stride;
+    for (int x = 0; x < count; ++x)
+        out[x] = pixels[size_t(x) * s + ch];
+}
+
 /// Reads the data window band by band (all channels, as float) and hands every row that
 /// lies in the display window to `take(display_y, display_x, pixels, count)`: `count`
 /// interleaved pixels starting at display column `display_x`. Display pixels outside
@@ -132,10 +153,11 @@ void read_display_rows(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, const 
             if (halves)
                 halves_to_floats(half_band.get() + offset, band.get(), values);
             const float* row = halves ? band.get() : band.get() + offset;
-            for (size_t i = 0; i < values; ++i)
-                if (!std::isfinite(row[i]))
-                    corrupt(path, format("pixel ({}, {}) channel {} is {}", x0 - spec.full_x + int(i / nch),
-                                         y - spec.full_y, spec.channel_name(int(i % nch)), row[i]));
+            if (!all_finite(row, values))
+                for (size_t i = 0; i < values; ++i)
+                    if (!std::isfinite(row[i]))
+                        corrupt(path, format("pixel ({}, {}) channel {} is {}", x0 - spec.full_x + int(i / nch),
+                                             y - spec.full_y, spec.channel_name(int(i % nch)), row[i]));
             take(y - spec.full_y, x0 - spec.full_x, row, x1 - x0);
         }
     }
@@ -213,8 +235,10 @@ RawFrame read_frame(const std::string& path, const ReadOptions& options)
     read_display_rows(*in, spec, path, allocate_planes, [&](int y, int x0, const float* px, int count) {
         for (auto [plane, ch] : wanted) {
             float* out = plane->row(y) + x0;
-            for (int x = 0; x < count; ++x)
-                out[x] = px[size_t(x) * nch + ch];
+            if (nch == 4)
+                take_channel<4>(px, nch, ch, out, count);
+            else
+                take_channel<0>(px, nch, ch, out, count);
         }
     });
     in->close();

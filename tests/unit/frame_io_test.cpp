@@ -12,6 +12,8 @@
 
 #include <Imath/half.h>
 
+#include <array>
+#include <limits>
 #include <map>
 
 using namespace inkplay;
@@ -159,6 +161,31 @@ TEST_CASE("a_frame_of_another_size_is_refused_from_its_header")
     sequence.height = 48;
     CHECK_THROWS_AS(read_frame(cut, sequence), Error);  // the right size: now the cut data is the error
     CHECK(read_frame(whole, sequence).height == 48);
+}
+
+TEST_CASE("every_nan_or_infinite_value_is_refused_with_its_pixel_and_channel")
+{
+    // 37 pixels a row, 3 and 4 channels: values at the ends of rows and in the
+    // vector remainders, as the reader's branch-free check sees them.
+    test::TempDir dir;
+    const float bad[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                         -std::numeric_limits<float>::infinity()};
+    const char* bad_name[] = {"nan", "inf", "-inf"};
+    for (int nch : {3, 4})
+        for (int b = 0; b < 3; ++b)
+            for (auto [x, y, c] : {std::array<int, 3>{0, 0, 0}, {36, 5, 2}, {35, 9, 1}, {36, 9, nch - 1}}) {
+                CAPTURE(nch);
+                CAPTURE(x);
+                CAPTURE(y);
+                CAPTURE(c);
+                const int w = 37, h = 10;
+                std::vector<float> px(size_t(w) * h * nch, 0.25f);
+                px[(size_t(y) * w + x) * nch + c] = bad[b];
+                OIIO::ImageSpec spec(w, h, nch, OIIO::TypeDesc::FLOAT);
+                const std::string path = write_with_oiio(dir / "bad.exr", spec, px);
+                expect_refused(path, {}, OIIO::Strutil::fmt::format("bad.exr: pixel ({}, {}) channel {} is {}", x, y,
+                                                                    spec.channel_name(c), bad_name[b]));
+            }
 }
 
 TEST_CASE("a_header_with_absurd_channel_counts_is_refused")
