@@ -45,7 +45,7 @@ ParamDef choice(std::string name, std::string def, std::vector<std::string> choi
             std::move(group), std::move(desc), {}, std::move(leveled)};
 }
 
-/// One of the choices, or one of those that take a level with a level 1-9 ("zip:3").
+/// One of the choices, or one of `leveled` followed by a level 1-9 ("zip:3").
 bool is_choice(const ParamDef& def, const std::string& value)
 {
     const size_t colon = value.find(':');

@@ -36,7 +36,7 @@ FileFormat format_of(const std::string& path)
 /// EXR's default: zlib's levels 1-3 use its fast matcher, 4-9 its lazy one. Level 3
 /// against OpenEXR's default 4, measured while the simulation runs: a 720x576 demo
 /// frame written in 13.9 ms instead of 18.9, a 1920x1080 one in 50 instead of 69, for
-/// files ~7 % larger (the demo's 80 frames). On a two-core farm node the writer's time
+/// files ~7 % larger (the demo's 75 frames). On a two-core farm node the writer's time
 /// comes out of the simulation's.
 constexpr const char* kExrZip = "zip:3";
 
@@ -50,9 +50,12 @@ std::string resolve_compression(const std::string& requested, const std::string&
     const auto& known = f == FileFormat::exr ? exr : tiff;
     if (f == FileFormat::other)
         return requested;
-    // zip:N and zips:N (deflate level N, 1-9; the parameter table checks N)
-    const std::string name = requested.substr(0, requested.find(':'));
-    if (std::find(known.begin(), known.end(), name) == known.end())
+    // zip:N and zips:N: deflate level N (1-9, as the parameter table checks); no other
+    // compression takes a level
+    const size_t colon = requested.find(':');
+    const std::string name = requested.substr(0, colon);
+    const bool level_ok = colon == std::string::npos || name == "zip" || name == "zips";
+    if (!level_ok || std::find(known.begin(), known.end(), name) == known.end())
         throw Error(ErrorKind::config, format("compression '{}' is not available for {} (use one of: {})", requested,
                                               path, OIIO::Strutil::join(known, ", ")));
     return requested;

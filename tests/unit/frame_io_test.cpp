@@ -67,6 +67,7 @@ TEST_CASE("compression_names_are_checked_per_format")
     CHECK(resolve_compression("zip:9", "a.exr") == "zip:9");
     CHECK(resolve_compression("zip:1", "a.tif") == "zip:1");
     CHECK_THROWS_AS(resolve_compression("zips:3", "a.tif"), Error);
+    CHECK_THROWS_AS(resolve_compression("piz:3", "a.exr"), Error);  // only zip and zips take a level
     CHECK(resolve_compression("lzw", "a.tiff") == "lzw");
     CHECK(resolve_compression("dwaa", "a.exr") == "dwaa");
     CHECK_THROWS_AS(resolve_compression("piz", "a.tif"), Error);
