@@ -60,9 +60,9 @@ void Simulation::set_tiling(int tile_width, int tile_height, bool skip_dry)
         }
     m_books.assign(m_tiles.size(), {});
     m_tile_width = tile_width;
-    m_row_edges.clear();  // the first and last rows of every even tile row (in-place advection)
+    m_row_edges.clear();  // the advected first and last rows of every tile row (in-place advection)
     for (int c = 0; c < m_state.channels.count(); ++c)
-        m_row_edges.emplace_back(w, 2 * ((m_tiles_y + 1) / 2), Plane::Uninitialized{});
+        m_row_edges.emplace_back(w, 2 * m_tiles_y, Plane::Uninitialized{});
     m_skip_dry = skip_dry;
     m_rescan = true;
 }
@@ -239,15 +239,9 @@ void Simulation::fused_phases()
     stream_in_place();
     check_divergence();
     if (fast::can_advect_in_place(p, st.periodic)) {
-        for (int parity : {0, 1}) {  // even tile rows, then odd ones (fast/kernels.h)
-            m_rows_now.clear();
-            for (const fast::TileRow& row : m_rows)
-                if (row.ty % 2 == parity)
-                    m_rows_now.push_back(&row);
-            parallel_for_index(m_rows_now.size(), [&](size_t r) {
-                fast::advect_fixture_in_place(st, p, *m_rows_now[r], m_row_edges);
-            });
-        }
+        // Every tile row at once; then the rows they hold back (fast/kernels.h).
+        parallel_for_index(m_rows.size(), [&](size_t r) { fast::advect_fixture_in_place(st, p, m_rows[r], m_row_edges); });
+        parallel_for_index(m_rows.size(), [&](size_t r) { fast::fixture_kept_rows(st, p, m_rows[r], m_row_edges); });
         return;
     }
     m_scratch.need_pigment(m_state.width(), m_state.height(), m_state.channels);
@@ -309,10 +303,10 @@ double Simulation::total_water() const
 
 size_t Simulation::bytes_per_site(Channels channels, bool advect_in_place)
 {
-    // Streaming is in place; advection in place keeps two rows of every two tile
-    // rows, else it needs a second pf.
+    // Streaming is in place; advection in place holds back two rows of every tile
+    // row, else it needs a second pf.
     const size_t pigment = channels.count() * sizeof(float);
-    const size_t extra = advect_in_place ? (pigment + kTileHeight - 1) / kTileHeight : pigment;
+    const size_t extra = advect_in_place ? (2 * pigment + kTileHeight - 1) / kTileHeight : pigment;
     return State::bytes_per_site(channels) + extra;
 }
 

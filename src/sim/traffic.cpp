@@ -27,9 +27,9 @@ std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused, int tile_height)
             // advection's rho, rho_prev, ux, uy, pf; fixture's px, h, rho_trim (the rest
             // in cache); pf, px, h, rho_trim in place
             phase("advect+fixture", 4 * f + nc * f + nc * f + 2 * f, 2 * nc * f + 2 * f, 0),
-            // in-place advection's copies of the first and last rows of every other tile
-            // row: read, written fresh, read back by the tile rows next to them
-            phase("advection's kept rows", 2 * nc * f / tile_height, 0, nc * f / tile_height),
+            // in-place advection's results for the first and last rows of every tile
+            // row, held back: written fresh, read back by their fixture
+            phase("advection's held-back rows", 2 * nc * f / tile_height, 0, 2 * nc * f / tile_height),
         };
     return {
         // s, rho, deposited mask; rho in place, rho_prev fresh (s, f, pf only where water seeps)

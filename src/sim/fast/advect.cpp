@@ -14,6 +14,7 @@ namespace inkplay::sim::fast {
 namespace {
 
 constexpr int kBlock = 128;
+constexpr int kEdge = 16;  ///< sites at either side of the canvas advected in short blocks
 
 /// sim::advect's back trace (eq. 15) for a block of sites, branch-free so that it
 /// vectorises: every corner computed, a dry corner contributing an exact +0 where the
@@ -39,6 +40,7 @@ struct Traces {
     float hinder[kBlock];
     int usable[kBlock];
     int mode[kBlock];  ///< 0 dry: keep; 1 newly wet: eq. 14; 2 traced
+    bool newly_wet;    ///< some site of the block is in mode 1
 };
 
 enum : int { kKeep = 0, kNewlyWet = 1, kTraced = 2 };
@@ -72,7 +74,7 @@ struct Window {
     const float* ux = st.ux.row(y) + x0;
     const float* uy = st.uy.row(y) + x0;
     const float back = p.pf_back_distribution, gamma = p.gamma, varsigma = p.varsigma;
-    int far = 0;
+    int far = 0, newly_wet = 0;
 #pragma GCC ivdep
     for (int j = 0; j < n; ++j) {
         const float bx = float(x0 + j) - back * ux[j];
@@ -94,7 +96,9 @@ struct Window {
         t.left[j] = dx == -1;
         t.up[j] = dy == -1;
         t.mode[j] = !(rho[j] > 0.f) ? kKeep : !(rho_prev[j] > 0.f) ? kNewlyWet : kTraced;
+        newly_wet |= t.mode[j] == kNewlyWet;
     }
+    t.newly_wet = newly_wet != 0;
     // The window reads x-1..x+1 and y-1..y+1: in the canvas, or padded as dry.
     t.local = !far && (rho_rows || (x0 >= 1 && x0 + n <= width - 1 && y >= 1 && y <= height - 2));
     if (rho_rows && !t.local)
@@ -181,7 +185,7 @@ template <typename Before, typename Out>
 void newly_wet(const State& st, const Traces& t, int y, int b0, int n, Before&& before, Out&& out)
 {
     const int nc = st.channels.count(), width = st.width(), height = st.height();
-    for (int j = 0; j < n; ++j) {
+    for (int j = 0; j < n && t.newly_wet; ++j) {
         if (t.mode[j] != kNewlyWet)
             continue;
         const int x = b0 + j;
@@ -246,30 +250,49 @@ bool can_advect_in_place(const InkParams& p, bool periodic)
 
 namespace {
 
-/// Three rolling copies of the old (not yet advected) flow pigment rows y-1, y, y+1
-/// and of rho, over one tile row's active tiles and one site either side, 0 outside
-/// the canvas. Indexed by x (-1 <= x <= width).
-class OldRows {
+/// The old (not yet advected) flow pigment, planes 0 .. nc-1, and rho, plane nc, of
+/// rows y-1, y, y+1 around one block, indexed by x for x0-1 <= x <= x0+n: the
+/// planes' own rows where that window lies inside the canvas; at the canvas' edge,
+/// copies with zeros outside it (outside counts as dry, as in the plain trace).
+class OldWindow {
 public:
-    OldRows(int width, int planes) : m_stride(size_t(width) + 2), m_planes(planes)
+    explicit OldWindow(int planes) : m_planes(planes)
     {
-        thread_local std::vector<float> buffer;  // kept between calls: no allocation per row
-        if (buffer.size() < 3 * size_t(planes) * m_stride)
-            buffer.resize(3 * size_t(planes) * m_stride);
-        m_data = buffer.data();
+        thread_local std::vector<const float*> rows;  // kept between calls: no allocation per block
+        thread_local std::vector<float> padded;
+        rows.resize(3 * size_t(planes));
+        padded.resize(3 * size_t(planes) * (kBlock + 2));
+        m_rows = rows.data();
+        m_padded = padded.data();
+    }
+    void at(const State& st, int y, int x0, int n)
+    {
+        const int nc = m_planes - 1, width = st.width(), height = st.height();
+        auto plane = [&](int c) -> const Plane& { return c == nc ? st.rho : st.pf[c]; };
+        const bool inside = x0 >= 1 && x0 + n <= width - 1 && y >= 1 && y <= height - 2;
+        for (int c = 0; c < m_planes; ++c)
+            for (int offset = -1; offset <= 1; ++offset) {
+                const int yy = y + offset;
+                const float*& row = m_rows[size_t(c) * 3 + size_t(offset + 1)];
+                if (inside) {
+                    row = plane(c).row(yy);
+                    continue;
+                }
+                float* copy = m_padded + (size_t(c) * 3 + size_t(offset + 1)) * (kBlock + 2) - (x0 - 1);
+                const int a = std::max(x0 - 1, 0), b = std::min(x0 + n + 1, width);
+                std::fill(copy + x0 - 1, copy + x0 + n + 1, 0.f);
+                if (yy >= 0 && yy < height)
+                    std::copy(plane(c).row(yy) + a, plane(c).row(yy) + b, copy + a);
+                row = copy;
+            }
     }
     /// Row `offset` (-1, 0 or +1) from the row being advected; plane nc is rho.
-    float* row(int offset, int plane) const
-    {
-        return m_data + (size_t((m_base + offset + 4) % 3) * m_planes + plane) * m_stride + 1;
-    }
-    void advance() { m_base = (m_base + 1) % 3; }
+    const float* row(int offset, int plane) const { return m_rows[size_t(plane) * 3 + size_t(offset + 1)]; }
 
 private:
-    size_t m_stride;
     int m_planes;
-    int m_base = 0;
-    float* m_data;
+    const float** m_rows;
+    float* m_padded;
 };
 
 }  // namespace
@@ -277,73 +300,75 @@ private:
 INKPLAY_VECTOR_CLONES
 void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, std::vector<Plane>& edges)
 {
-    const int nc = st.channels.count();
-    const int width = st.width(), height = st.height();
+    const int nc = st.channels.count(), width = st.width();
     const int y0 = row.tiles[0].y0, y1 = row.tiles[0].y1;
-    const bool even = row.ty % 2 == 0;
-    const int edge_row = 2 * (row.ty / 2);  // this (even) tile row's first row in `edges`; its last is next
-    // An even tile row runs first: it keeps its first and last rows as they were, for
-    // the odd tile rows next to it, which run after it has advected in place.
-    if (even)
-        for (const Tile& tile : row.tiles)
-            for (int c = 0; c < nc; ++c) {
-                std::copy(st.pf[c].row(y0) + tile.x0, st.pf[c].row(y0) + tile.x1, edges[c].row(edge_row) + tile.x0);
-                std::copy(st.pf[c].row(y1 - 1) + tile.x0, st.pf[c].row(y1 - 1) + tile.x1,
-                          edges[c].row(edge_row + 1) + tile.x0);
-            }
-    OldRows old(width, nc + 1);
-    // Old row yy into slot `offset`: from the planes, except the rows of an even tile
-    // row above or below this odd one whose tiles ran: from the copies they kept.
-    auto load = [&](int offset, int yy) {
-        const bool outside = yy < 0 || yy >= height;
-        const int other_ty = yy < y0 ? row.ty - 1 : yy >= y1 ? row.ty + 1 : row.ty;
-        const bool kept = !outside && !even && other_ty != row.ty;
-        const int kept_row = other_ty < row.ty ? 2 * (other_ty / 2) + 1 : 2 * (other_ty / 2);
-        for (const Tile& tile : row.tiles) {
-            const int a = std::max(tile.x0 - 1, 0), b = std::min(tile.x1 + 1, width);
-            for (int c = 0; c <= nc; ++c) {
-                float* out = old.row(offset, c);
-                out[tile.x0 - 1] = 0.f;  // outside the canvas, else overwritten below
-                out[tile.x1] = 0.f;
-                if (outside) {
-                    std::fill(out + a, out + b, 0.f);
-                    continue;
-                }
-                const float* from = c == nc ? st.rho.row(yy) : st.pf[c].row(yy);
-                std::copy(from + a, from + b, out + a);
-                if (kept && c < nc)  // tile by tile: the sites of a tile that ran, from its copy
-                    for (int x = a; x < b;) {
-                        const int tile_end = std::min(b, (x / row.tile_width + 1) * row.tile_width);
-                        if (row.active_at(other_ty, x))
-                            std::copy(edges[c].row(kept_row) + x, edges[c].row(kept_row) + tile_end, out + x);
-                        x = tile_end;
-                    }
-            }
-        }
+    // Two rows of results, indexed by x, for the interior rows.
+    thread_local std::vector<float> held;
+    held.resize(2 * size_t(nc) * size_t(width));
+    auto result = [&](int y, int c) -> float* {
+        if (y == y0)
+            return edges[c].row(2 * row.ty);
+        if (y == y1 - 1)
+            return edges[c].row(2 * row.ty + 1);
+        return held.data() + (size_t(y & 1) * nc + size_t(c)) * size_t(width);
     };
-    load(-1, y0 - 1);
-    load(0, y0);
+    std::vector<const float*> in(nc);
+    std::vector<float*> out(nc);
+    OldWindow old(nc + 1);
     Traces t;
     for (int y = y0; y < y1; ++y) {
-        load(1, y + 1);
-        const float* rho_rows[3] = {old.row(-1, nc), old.row(0, nc), old.row(1, nc)};
-        for (const Tile& tile : row.tiles) {
-            for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
-                const int n = std::min(kBlock, tile.x1 - b0);
+        for (const Tile& tile : row.tiles)
+            for (int b0 = tile.x0, n = 0; b0 < tile.x1; b0 += n) {
+                n = std::min(kBlock, tile.x1 - b0);
+                // The canvas' first and last kEdge sites in blocks of their own: only
+                // those read from padded copies.
+                if (b0 == 0)
+                    n = std::min(n, kEdge);
+                else if (b0 + n == width && n > kEdge)
+                    n -= kEdge;
+                old.at(st, y, b0, n);
+                const float* rho_rows[3] = {old.row(-1, nc), old.row(0, nc), old.row(1, nc)};
                 trace_block(st, p, y, b0, n, t, rho_rows);
                 if (!t.local)
                     throw Error(ErrorKind::internal, "advection: a back trace reached beyond its neighbours");
                 for (int c = 0; c < nc; ++c) {
                     const Window w{{old.row(-1, c) + b0, old.row(0, c) + b0, old.row(1, c) + b0}};
-                    blend_block(t, w.rows[1], st.pf[c].row(y) + b0, n,
+                    blend_block(t, w.rows[1], result(y, c) + b0, n,
                                 [&](int k, int j) { return w.corner(k, j, t.left[j], t.up[j]); });
                 }
                 newly_wet(st, t, y, b0, n, [&](int c, int sx, int sy) { return old.row(sy - y, c)[sx]; },
-                          [&](int c) { return st.pf[c].row(y); });
+                          [&](int c) { return result(y, c); });
             }
-            fixture(st, st.pf, p, Tile{tile.x0, tile.x1, y, y + 1});
+        // Row y-1's old pigment has been read for the last time: its fixture, from
+        // the held result into the planes (an interior row only).
+        const int done = y - 1;
+        if (done > y0) {
+            for (int c = 0; c < nc; ++c) {
+                in[c] = result(done, c);
+                out[c] = st.pf[c].row(done);
+            }
+            for (const Tile& tile : row.tiles)
+                fixture_row(st, p, done, tile.x0, tile.x1, in.data(), out.data());
         }
-        old.advance();
+    }
+}
+
+void fixture_kept_rows(State& st, const InkParams& p, const TileRow& row, std::vector<Plane>& edges)
+{
+    const int nc = st.channels.count();
+    const int y0 = row.tiles[0].y0, y1 = row.tiles[0].y1;
+    std::vector<const float*> in(nc);
+    std::vector<float*> out(nc);
+    for (int k = 0; k < 2; ++k) {
+        const int y = k == 0 ? y0 : y1 - 1;
+        if (k == 1 && y == y0)
+            break;  // a tile row of one row
+        for (int c = 0; c < nc; ++c) {
+            in[c] = edges[c].row(2 * row.ty + k);
+            out[c] = st.pf[c].row(y);
+        }
+        for (const Tile& tile : row.tiles)
+            fixture_row(st, p, y, tile.x0, tile.x1, in.data(), out.data());
     }
 }
 

@@ -1,4 +1,5 @@
 #include "sim/fast/kernels.h"
+#include "sim/fast/lattice_terms.h"
 #include "sim/math.h"
 
 #include <algorithm>
@@ -9,7 +10,8 @@ namespace inkplay::sim::fast {
 namespace {
 
 /// One row segment; the nine directions unrolled by the fold expressions (the sums
-/// keep sim::collide's order, i = 0 .. 8) so that the site loop has no inner loop.
+/// keep sim::collide's order, i = 0 .. 8, without their zero terms: lattice_terms.h)
+/// so that the site loop has no inner loop.
 template <int... I>
 [[gnu::always_inline]] inline void collide_row(float* const* rows, const float* rho_row, int x0, int x1, float rho0, float alpha, float omega_dry,
                  float omega_wet, std::integer_sequence<int, I...>)
@@ -20,8 +22,8 @@ template <int... I>
     for (int x = x0; x < x1; ++x) {
         const float rho = rho_row[x];
         const float fi[d2q9::q] = {f[I][x]...};
-        const float mx = (0.f + ... + (float(d2q9::ex[I]) * fi[I]));
-        const float my = (0.f + ... + (float(d2q9::ey[I]) * fi[I]));
+        float mx, my;
+        momentum(fi, mx, my, std::integer_sequence<int, I...>());
         float ux = mx / rho0, uy = my / rho0;
         // clamp_speed, as a select: multiplying by exactly 1 changes no bit.
         const float speed2 = ux * ux + uy * uy;
@@ -36,7 +38,7 @@ template <int... I>
         const float omega = lerpf(omega_dry, omega_wet, psi);
         const bool wet = rho > 0.f;
         const float relaxed[d2q9::q] = {
-            ((1.f - omega) * fi[I] + omega * equilibrium(I, rho, rho0_psi, ux, uy))...};
+            ((1.f - omega) * fi[I] + omega * equilibrium<I>(rho, rho0_psi, ux, uy))...};
         ((f[I][x] = select(wet, relaxed[I], fi[I])), ...);
     }
 }

@@ -78,13 +78,24 @@ void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
 /// than a site (pfBackDistribution x speedScale x the lattice speed limit < 1), so
 /// that only the old pigment of neighbours is needed.
 bool can_advect_in_place(const InkParams& p, bool periodic);
-/// = sim::advect then sim::fixture for a tile row, in place, without a second pf:
-/// old rows are copied as the row advances. Even tile rows run first (all in
-/// parallel), keeping their first and last rows in `edges` (nc planes of width x
-/// 2 ceil(tiles_y / 2) rows); odd tile rows after, reading those copies.
+/// = sim::advect then sim::fixture for a tile row, in place, without a second pf.
+/// Advection reads the old pigment of rows y-1 .. y+1 straight from the planes, so a
+/// row's result is held back until the row below it has been advected: the
+/// interior rows go through a two-row buffer and get their fixture one row behind;
+/// the tile row's first and last rows, which the tile rows above and below still
+/// read, go to `edges` (nc planes of width x 2 tiles_y rows: rows 2 ty and 2 ty + 1).
+/// Every tile row can run at once; fixture_kept_rows() finishes them afterwards.
 void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, std::vector<Plane>& edges);
+/// The fixture of a tile row's first and last rows from `edges`, once every tile
+/// row has run advect_fixture_in_place().
+void fixture_kept_rows(State& st, const InkParams& p, const TileRow& row, std::vector<Plane>& edges);
 /// = sim::fixture, on the flow pigment `pf` (the advected one, before it is swapped
 /// into the state).
 void fixture(State& st, std::vector<Plane>& pf, const InkParams& p, Tile tile);
+/// = sim::fixture for the sites x0 <= x < x1 of row y, the advected flow pigment of
+/// constituent c read from flow_in[c] and what stays in the flow layer written to
+/// flow_out[c] (rows indexed by x; the same rows for in place).
+void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const float* const* flow_in,
+                 float* const* flow_out);
 
 }  // namespace inkplay::sim::fast

@@ -1,4 +1,5 @@
 #include "sim/fast/kernels.h"
+#include "sim/fast/lattice_terms.h"
 #include "sim/math.h"
 #include "sim/stream_link.h"
 
@@ -33,8 +34,8 @@ template <int... I>
     for (int j = 0; j < n; ++j) {
         const float fi[d2q9::q] = {f[I][j]...};
         float rho = (0.f + ... + fi[I]);  // eq. 3 and 4, in sim::macroscopic's order
-        const float mx = (0.f + ... + (float(d2q9::ex[I]) * fi[I]));
-        const float my = (0.f + ... + (float(d2q9::ey[I]) * fi[I]));
+        float mx, my;
+        momentum(fi, mx, my, std::integer_sequence<int, I...>());  // (without the zero terms: lattice_terms.h)
         float ux = mx / rho0, uy = my / rho0;
         const float speed = std::sqrt(ux * ux + uy * uy);
         notes.speed[j] = speed;
