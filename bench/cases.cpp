@@ -242,9 +242,16 @@ std::vector<Result> run_cases(int threads, const Options& options, const std::st
     const std::vector<std::pair<int, int>> sizes =
         quick ? std::vector<std::pair<int, int>>{{72, 58}, {192, 108}}
               : std::vector<std::pair<int, int>>{{720, 576}, {1920, 1080}, {3840, 2160}};
-    if (wanted("full"))
+    if (wanted("full")) {
         for (auto [w, h] : sizes)
             results.push_back(full_case(w, h, threads, quick));
+        if (!quick) {  // a canvas whose state fits in the last-level cache: is the step waiting on memory?
+            Result r = full_case(256, 256, threads, quick);
+            r.note = OIIO::Strutil::fmt::format("  (in cache: {:.0f} MB of state)",
+                                                256.0 * 256 * sim::Simulation::bytes_per_site() / 1e6);
+            results.push_back(r);
+        }
+    }
     const int sw = quick ? 192 : 1920, sh = quick ? 108 : 1080;
     if (wanted("stroke10"))
         results.push_back(stroke_case(sw, sh, threads, quick));
