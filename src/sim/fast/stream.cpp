@@ -32,17 +32,18 @@ void stream_links(State& st, const InkParams& p, Tile tile, TileBooks& books)
     const int width = st.width(), height = st.height();
     const float epsilon_b = p.epsilon_b;
     // Per-thread buffers kept between calls (every entry read was written first): the
-    // losses of both directions of each link, and the pinned masks of rows y-1 and y
-    // as 0/1 floats over the tile and one site either side (a byte-to-float
-    // conversion in the link loop would keep it scalar).
+    // water lost by the links each site owns, summed over a row's four directions
+    // (one ordered sum of doubles per row, not eight: they were a tenth of the
+    // step), and the pinned masks of rows y-1 and y as 0/1 floats over the tile and
+    // one site either side (a byte-to-float conversion in the link loop would keep
+    // it scalar).
     thread_local std::vector<float> loss_buffer, pinned_buffer;
     const int span = tile.x1 - tile.x0 + 2;
-    if (loss_buffer.size() < 2 * size_t(span))
-        loss_buffer.resize(2 * size_t(span));
+    if (loss_buffer.size() < size_t(span))
+        loss_buffer.resize(size_t(span));
     if (pinned_buffer.size() < 2 * size_t(span))
         pinned_buffer.resize(2 * size_t(span));
-    float* loss_here = loss_buffer.data() - tile.x0;  // indexed by x
-    float* loss_there = loss_here + span;
+    float* lost = loss_buffer.data() - tile.x0;  // indexed by x
     auto pinned_row = [&](int row) -> float* {  // indexed by x, for x0-1 <= x <= x1
         return pinned_buffer.data() + size_t(row & 1) * span - (tile.x0 - 1);
     };
@@ -58,6 +59,7 @@ void stream_links(State& st, const InkParams& p, Tile tile, TileBooks& books)
         convert_pinned(y);
         const float* kappa = st.kappa.row(y);
         const float* pinned_here = pinned_row(y);
+        std::fill(lost + tile.x0, lost + tile.x1, 0.f);
         for (int i : kOwnedDirections) {
             const int dx = d2q9::ex[i], sy = y - d2q9::ey[i];
             // Sites whose link partner x - e_i is inside the canvas take the fast loop;
@@ -78,19 +80,25 @@ void stream_links(State& st, const InkParams& p, Tile tile, TileBooks& books)
                     // The streamed f_i(x) goes where f_opp(x) was, the streamed
                     // f_opp(x - e_i) where f_i(x - e_i) was: the slots of a link are
                     // its own, so tiles never touch the same value.
-                    here[x] = pull(kappa[x], kappa_s[x], link, from_here, from_there, epsilon_b, loss_here[x]);
-                    there[x] = pull(kappa_s[x], kappa[x], link, from_there, from_here, epsilon_b, loss_there[x]);
+                    float loss_here, loss_there;
+                    here[x] = pull(kappa[x], kappa_s[x], link, from_here, from_there, epsilon_b, loss_here);
+                    there[x] = pull(kappa_s[x], kappa[x], link, from_there, from_here, epsilon_b, loss_there);
+                    lost[x] += loss_here + loss_there;
                 }
             }
+            auto link_at = [&](int x) {
+                float loss_here, loss_there;
+                link_anywhere(st, epsilon_b, x, y, i, loss_here, loss_there);
+                lost[x] += loss_here + loss_there;
+            };
             const int fast_begin = x0 < x1 ? x0 : tile.x1, fast_end = x0 < x1 ? x1 : tile.x1;
             for (int x = tile.x0; x < fast_begin; ++x)
-                link_anywhere(st, epsilon_b, x, y, i, loss_here[x], loss_there[x]);
+                link_at(x);
             for (int x = fast_end; x < tile.x1; ++x)
-                link_anywhere(st, epsilon_b, x, y, i, loss_here[x], loss_there[x]);
-            if (epsilon_b > 0.f)  // (else every loss is zero)
-                books.boundary += row_sum(loss_here + tile.x0, tile.x1 - tile.x0)
-                                  + row_sum(loss_there + tile.x0, tile.x1 - tile.x0);
+                link_at(x);
         }
+        if (epsilon_b > 0.f)  // (else every loss is zero)
+            books.boundary += row_sum(lost + tile.x0, tile.x1 - tile.x0);
     }
 }
 
