@@ -230,6 +230,15 @@ std::vector<Result> e2e_cases(int w, int h, int threads, const std::string& inkp
     return results;
 }
 
+/// A case on a canvas whose state fits in the last-level cache: is the step waiting
+/// on memory? (Its "ratio to the triad" is traffic the cache served.)
+Result in_cache(Result r)
+{
+    r.note = OIIO::Strutil::fmt::format("  (in cache: {:.0f} MB of state)",
+                                        double(r.width) * r.height * sim::Simulation::bytes_per_site() / 1e6);
+    return r;
+}
+
 }  // namespace
 
 std::vector<Result> run_cases(int threads, const Options& options, const std::string& inkplay)
@@ -245,18 +254,17 @@ std::vector<Result> run_cases(int threads, const Options& options, const std::st
     if (wanted("full")) {
         for (auto [w, h] : sizes)
             results.push_back(full_case(w, h, threads, quick));
-        if (!quick) {  // a canvas whose state fits in the last-level cache: is the step waiting on memory?
-            Result r = full_case(256, 256, threads, quick);
-            r.note = OIIO::Strutil::fmt::format("  (in cache: {:.0f} MB of state)",
-                                                256.0 * 256 * sim::Simulation::bytes_per_site() / 1e6);
-            results.push_back(r);
-        }
+        if (!quick)
+            results.push_back(in_cache(full_case(256, 256, threads, quick)));
     }
     const int sw = quick ? 192 : 1920, sh = quick ? 108 : 1080;
     if (wanted("stroke10"))
         results.push_back(stroke_case(sw, sh, threads, quick));
-    if (wanted("lbm"))
+    if (wanted("lbm")) {
         results.push_back(lbm_case(quick ? 192 : 3840, quick ? 108 : 2160, threads, quick));
+        if (!quick)
+            results.push_back(in_cache(lbm_case(256, 256, threads, quick)));
+    }
     if (!options.reference && (wanted("e2e") || wanted("e2e_nowrite")))  // the CLI runs the fast path only
         for (const Result& r : e2e_cases(sw, sh, threads, inkplay))
             results.push_back(r);
