@@ -8,9 +8,9 @@ namespace inkplay::sim {
 
 struct Channels {
     int pigments = 3;
-    int glue() const { return pigments; }
-    int alpha() const { return pigments + 1; }
-    int count() const { return pigments + 2; }
+    constexpr int glue() const { return pigments; }
+    constexpr int alpha() const { return pigments + 1; }
+    constexpr int count() const { return pigments + 2; }
 };
 
 }  // namespace inkplay::sim

@@ -42,9 +42,10 @@ std::string first_difference(const sim::State& a, const sim::State& b)
 
 using Scene = std::function<void(sim::Simulation&, int step)>;
 
-void check_scene(const sim::InkParams& params, int w, int h, int steps, const Scene& scene, bool periodic = false)
+void check_scene(const sim::InkParams& params, int w, int h, int steps, const Scene& scene, bool periodic = false,
+                 sim::Channels channels = {})
 {
-    sim::Simulation fast(w, h, params), plain(w, h, params);
+    sim::Simulation fast(w, h, params, channels), plain(w, h, params, channels);
     plain.set_reference_path(true);
     for (auto* s : {&fast, &plain}) {
         s->mutable_state().periodic = periodic;
@@ -60,6 +61,20 @@ void check_scene(const sim::InkParams& params, int w, int h, int steps, const Sc
         REQUIRE(diff.empty());
     }
     CHECK(fast.total_water() > 0);  // the scene had water to compare
+}
+
+/// disc_stamp's disc for another number of pigments: each pigment at the ink's
+/// concentration, then glue and alpha.
+sim::Stamp disc_stamp_with(sim::Channels channels, int w, int h, float cx, float cy, float radius, float water)
+{
+    const sim::Stamp disc = disc_stamp(w, h, cx, cy, radius, water);
+    sim::Stamp s(w, h, channels);
+    s.water = disc.water;
+    for (int c = 0; c < channels.pigments; ++c)
+        s.conc[c] = disc.conc[0];
+    s.conc[channels.glue()] = disc.conc[3];
+    s.conc[channels.alpha()] = disc.conc[4];
+    return s;
 }
 
 }  // namespace
@@ -109,6 +124,20 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
             if (step == 0 || step == 30)
                 s.deposit(disc_stamp(48, 40, 6, 34, 7, 3.f));
         });
+    }
+    SUBCASE("two pigments and one: constituent counts the fused loops are not compiled for")
+    {
+        for (int pigments : {2, 1}) {
+            CAPTURE(pigments);
+            const sim::Channels channels{pigments};
+            check_scene(
+                defaults, 70, 45, 90,
+                [&](sim::Simulation& s, int step) {
+                    if (step == 0)
+                        s.deposit(disc_stamp_with(channels, 70, 45, 30, 22, 10, 2.5f));
+                },
+                false, channels);
+        }
     }
     SUBCASE("an imposed velocity on a periodic canvas (the plain seep runs that step)")
     {

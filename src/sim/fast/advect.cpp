@@ -14,7 +14,11 @@ namespace inkplay::sim::fast {
 namespace {
 
 constexpr int kBlock = 128;
-constexpr int kEdge = 16;  ///< sites at either side of the canvas advected in short blocks
+constexpr int kEdge = 16;
+/// The constituents of the default ink (three pigments, glue, alpha): the count
+/// the in-place advection's fused loop is compiled for; other counts take the
+/// block path.
+constexpr int kConstituents = Channels{}.count();  ///< sites at either side of the canvas advected in short blocks
 
 /// sim::advect's back trace (eq. 15) for a block of sites, branch-free so that it
 /// vectorises: every corner computed, a dry corner contributing an exact +0 where the
@@ -55,12 +59,97 @@ struct Window {
         const float* above = rows[0] + j;
         const float* at = rows[1] + j;
         const float* below = rows[2] + j;
-        auto column = [&](const float* row) {  // left corner (k even) or right corner
+        auto column = [&](const float* row) __attribute__((always_inline)) {  // left corner (k even) or right corner
             return (k & 1) ? select(left != 0, row[0], row[1]) : select(left != 0, row[-1], row[0]);
         };
         return (k >> 1) ? select(up != 0, column(at), column(below)) : select(up != 0, column(above), column(at));
     }
 };
+
+/// One site's back trace (eq. 15): where it lands, its bilinear fractions, its
+/// hindrance and what advection does there.
+struct SiteTrace {
+    float bx, by, tx, ty, hinder;
+    int cx0, cy0;
+    int left, up;  ///< the local window's corner columns and rows (Traces::left, up)
+    int far;       ///< the corners are not all in the 3x3 window
+    int mode;
+};
+
+[[gnu::always_inline]] inline SiteTrace trace_site(int x, int y, float ux, float uy, float rho, float rho_prev,
+                                                   float back, float gamma, float varsigma)
+{
+    SiteTrace s;
+    s.bx = float(x) - back * ux;
+    s.by = float(y) - back * uy;
+    const float speed = std::sqrt(ux * ux + uy * uy);
+    // smoothstep(0, varsigma, speed); varsigma <= 0 is a step
+    const float t = clampf((speed - 0.f) / (varsigma - 0.f), 0.f, 1.f);
+    const float ramp = select(varsigma <= 0.f, select(speed < 0.f, 0.f, 1.f), t * t * (3.f - 2.f * t));
+    s.hinder = lerpf(1.f, gamma, ramp);
+    s.cx0 = (int)std::floor(s.bx);
+    s.cy0 = (int)std::floor(s.by);
+    s.tx = s.bx - float(s.cx0);
+    s.ty = s.by - float(s.cy0);
+    const int dx = s.cx0 - x, dy = s.cy0 - y;
+    s.far = (dx < -1) | (dx > 0) | (dy < -1) | (dy > 0);
+    s.left = dx == -1;
+    s.up = dy == -1;
+    s.mode = !(rho > 0.f) ? kKeep : !(rho_prev > 0.f) ? kNewlyWet : kTraced;
+    return s;
+}
+
+/// A local trace's bilinear weights (0 for a dry corner), their total and whether
+/// the trace is usable; `wet(k)`: whether corner k holds water.
+struct SiteWeights {
+    float weight[4];
+    float total;
+    int usable;
+};
+
+template <typename Wet>
+[[gnu::always_inline]] inline SiteWeights local_weights(float bx, float by, float tx, float ty, int cx0, int cy0, Wet&& wet)
+{
+    // |b - g| < 0.5 on both axes, for the corner g on either side: the plain trace's
+    // comparisons, term for term
+    const float gx = float(cx0), gy = float(cy0);
+    const int near_x[2] = {std::fabs(bx - gx) < 0.5f, std::fabs(bx - (gx + 1.f)) < 0.5f};
+    const int near_y[2] = {std::fabs(by - gy) < 0.5f, std::fabs(by - (gy + 1.f)) < 0.5f};
+    SiteWeights w;
+    float total = 0.f;
+    int near_dry = 0;
+    auto corner = [&](auto k_) __attribute__((always_inline)) {  // k as a constant: no control flow in the loop
+        constexpr int k = decltype(k_)::value;
+        const int is_wet = wet(k);
+        const float wx = (k & 1) ? tx : 1.f - tx;
+        const float wy = (k >> 1) ? ty : 1.f - ty;
+        const float weight = select(is_wet != 0, wx * wy, 0.f);
+        near_dry |= (1 - is_wet) & near_x[k & 1] & near_y[k >> 1];
+        w.weight[k] = weight;
+        total += weight;
+    };
+    corner(std::integral_constant<int, 0>{});
+    corner(std::integral_constant<int, 1>{});
+    corner(std::integral_constant<int, 2>{});
+    corner(std::integral_constant<int, 3>{});
+    w.total = total;
+    w.usable = (1 - near_dry) & (total > 0.f);
+    return w;
+}
+
+/// Eq. 15's result for one site and constituent: the weighted corners (`corner(k)`),
+/// then the hindrance lerp.
+template <typename Corner>
+[[gnu::always_inline]] inline float blend_site(const SiteWeights& w, int mode, float hinder, float own, Corner&& corner)
+{
+    float sum = 0.f;
+    sum += select(w.weight[0] > 0.f, w.weight[0] * corner(0), 0.f);
+    sum += select(w.weight[1] > 0.f, w.weight[1] * corner(1), 0.f);
+    sum += select(w.weight[2] > 0.f, w.weight[2] * corner(2), 0.f);
+    sum += select(w.weight[3] > 0.f, w.weight[3] * corner(3), 0.f);
+    const float traced = select(w.usable != 0, sum / w.total, own);
+    return select(mode == kTraced, lerpf(traced, own, hinder), own);
+}
 
 /// `rho_rows`, if given: rho of rows y-1, y, y+1 indexed by x, for x0-1 <= x <= x0+n,
 /// 0 outside the canvas (outside counts as dry, as in the plain trace); then the
@@ -77,26 +166,19 @@ struct Window {
     int far = 0, newly_wet = 0;
 #pragma GCC ivdep
     for (int j = 0; j < n; ++j) {
-        const float bx = float(x0 + j) - back * ux[j];
-        const float by = float(y) - back * uy[j];
-        const float speed = std::sqrt(ux[j] * ux[j] + uy[j] * uy[j]);
-        // smoothstep(0, varsigma, speed); varsigma <= 0 is a step
-        const float s = clampf((speed - 0.f) / (varsigma - 0.f), 0.f, 1.f);
-        const float ramp = varsigma <= 0.f ? (speed < 0.f ? 0.f : 1.f) : s * s * (3.f - 2.f * s);
-        t.hinder[j] = lerpf(1.f, gamma, ramp);
-        const int cx0 = (int)std::floor(bx), cy0 = (int)std::floor(by);
-        t.cx0[j] = cx0;
-        t.cy0[j] = cy0;
-        t.bx[j] = bx;
-        t.by[j] = by;
-        t.tx[j] = bx - float(cx0);
-        t.ty[j] = by - float(cy0);
-        const int dx = cx0 - (x0 + j), dy = cy0 - y;
-        far |= (dx < -1) | (dx > 0) | (dy < -1) | (dy > 0);
-        t.left[j] = dx == -1;
-        t.up[j] = dy == -1;
-        t.mode[j] = !(rho[j] > 0.f) ? kKeep : !(rho_prev[j] > 0.f) ? kNewlyWet : kTraced;
-        newly_wet |= t.mode[j] == kNewlyWet;
+        const SiteTrace s = trace_site(x0 + j, y, ux[j], uy[j], rho[j], rho_prev[j], back, gamma, varsigma);
+        t.hinder[j] = s.hinder;
+        t.cx0[j] = s.cx0;
+        t.cy0[j] = s.cy0;
+        t.bx[j] = s.bx;
+        t.by[j] = s.by;
+        t.tx[j] = s.tx;
+        t.ty[j] = s.ty;
+        far |= s.far;
+        t.left[j] = s.left;
+        t.up[j] = s.up;
+        t.mode[j] = s.mode;
+        newly_wet |= s.mode == kNewlyWet;
     }
     t.newly_wet = newly_wet != 0;
     // The window reads x-1..x+1 and y-1..y+1: in the canvas, or padded as dry.
@@ -108,30 +190,13 @@ struct Window {
                                   : Window{{st.rho.row(y - 1) + x0, st.rho.row(y) + x0, st.rho.row(y + 1) + x0}};
 #pragma GCC ivdep
         for (int j = 0; j < n; ++j) {
-            const float tx = t.tx[j], ty = t.ty[j];
-            // |b - g| < 0.5 on both axes, for the corner g on either side: the plain
-            // trace's comparisons, term for term
-            const float gx = float(t.cx0[j]), gy = float(t.cy0[j]);
-            const int near_x[2] = {std::fabs(t.bx[j] - gx) < 0.5f, std::fabs(t.bx[j] - (gx + 1.f)) < 0.5f};
-            const int near_y[2] = {std::fabs(t.by[j] - gy) < 0.5f, std::fabs(t.by[j] - (gy + 1.f)) < 0.5f};
-            float total = 0.f;
-            int near_dry = 0;
-            auto corner = [&](auto k_) {  // k as a constant: no control flow in the loop
-                constexpr int k = decltype(k_)::value;
-                const int wet = w.corner(k, j, t.left[j], t.up[j]) > 0.f;
-                const float wx = (k & 1) ? tx : 1.f - tx;
-                const float wy = (k >> 1) ? ty : 1.f - ty;
-                const float weight = select(wet != 0, wx * wy, 0.f);
-                near_dry |= (1 - wet) & near_x[k & 1] & near_y[k >> 1];
-                t.weight[k][j] = weight;
-                total += weight;
-            };
-            corner(std::integral_constant<int, 0>{});
-            corner(std::integral_constant<int, 1>{});
-            corner(std::integral_constant<int, 2>{});
-            corner(std::integral_constant<int, 3>{});
-            t.total[j] = total;
-            t.usable[j] = (1 - near_dry) & (total > 0.f);
+            const SiteWeights sw = local_weights(t.bx[j], t.by[j], t.tx[j], t.ty[j], t.cx0[j], t.cy0[j], [&](int k) {
+                return int(w.corner(k, j, t.left[j], t.up[j]) > 0.f);
+            });
+            for (int k = 0; k < 4; ++k)
+                t.weight[k][j] = sw.weight[k];
+            t.total[j] = sw.total;
+            t.usable[j] = sw.usable;
         }
         return;
     }
@@ -161,8 +226,8 @@ struct Window {
     }
 }
 
-/// Eq. 15's result for one block of one constituent: the weighted corners, then the
-/// hindrance lerp; `corner(k, j)` gives corner k's pigment of site j.
+/// Eq. 15's result for one block of one constituent; `corner(k, j)` gives corner k's
+/// pigment of site j.
 template <typename Corner>
 [[gnu::always_inline]] inline void blend_block(const Traces& t, const float* own_row, float* out, int n, Corner&& corner)
 {
@@ -175,6 +240,14 @@ template <typename Corner>
         const float traced = select(t.usable[j] != 0, sum / t.total[j], own);
         out[j] = select(t.mode[j] == kTraced, lerpf(traced, own, t.hinder[j]), own);
     }
+}
+
+/// f(c) for each constituent c < NC, c a compile-time constant.
+template <int NC, typename F> [[gnu::always_inline]] inline void each_constituent(F&& f)
+{
+    [&]<int... C>(std::integer_sequence<int, C...>) __attribute__((always_inline)) {
+        (f(std::integral_constant<int, C>{}), ...);
+    }(std::make_integer_sequence<int, NC>{});
 }
 
 /// Eq. 14 for the few sites of a block wet for the first time: the pigment of the
@@ -295,6 +368,47 @@ private:
     float* m_padded;
 };
 
+/// trace_block (rho from the window) and blend_block for every constituent of a
+/// block in one loop, for NC constituents known when compiling: a site's trace and
+/// weights stay in registers for all of its constituents instead of going through
+/// Traces between passes. Fills in t.mode, t.newly_wet and t.local only.
+template <int NC>
+[[gnu::always_inline]] inline void advect_block(const State& st, const InkParams& p, int y, int x0, int n,
+                                                const OldWindow& old, float* const* out, Traces& t)
+{
+    const float* rho = st.rho.row(y) + x0;
+    const float* rho_prev = st.rho_prev.row(y) + x0;
+    const float* ux = st.ux.row(y) + x0;
+    const float* uy = st.uy.row(y) + x0;
+    const float back = p.pf_back_distribution, gamma = p.gamma, varsigma = p.varsigma;
+    const Window rho_window{{old.row(-1, NC) + x0, old.row(0, NC) + x0, old.row(1, NC) + x0}};
+    Window pigment[NC];
+    float* result[NC];
+    for (int c = 0; c < NC; ++c) {
+        pigment[c] = Window{{old.row(-1, c) + x0, old.row(0, c) + x0, old.row(1, c) + x0}};
+        result[c] = out[c] + x0;
+    }
+    int far = 0, newly_wet = 0;
+#pragma GCC ivdep
+    for (int j = 0; j < n; ++j) {
+        const SiteTrace s = trace_site(x0 + j, y, ux[j], uy[j], rho[j], rho_prev[j], back, gamma, varsigma);
+        far |= s.far;
+        newly_wet |= s.mode == kNewlyWet;
+        t.mode[j] = s.mode;
+        const SiteWeights w = local_weights(s.bx, s.by, s.tx, s.ty, s.cx0, s.cy0, [&](int k) __attribute__((always_inline)) {
+            return int(rho_window.corner(k, j, s.left, s.up) > 0.f);
+        });
+        each_constituent<NC>([&](auto c) __attribute__((always_inline)) {
+            const Window& window = pigment[c];
+            result[c][j] = blend_site(w, s.mode, s.hinder, window.rows[1][j], [&](int k) __attribute__((always_inline)) {
+                return window.corner(k, j, s.left, s.up);
+            });
+        });
+    }
+    t.newly_wet = newly_wet != 0;
+    t.local = !far;
+}
+
 }  // namespace
 
 INKPLAY_VECTOR_CLONES
@@ -327,15 +441,21 @@ void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, 
                 else if (b0 + n == width && n > kEdge)
                     n -= kEdge;
                 old.at(st, y, b0, n);
-                const float* rho_rows[3] = {old.row(-1, nc), old.row(0, nc), old.row(1, nc)};
-                trace_block(st, p, y, b0, n, t, rho_rows);
+                if (nc == kConstituents) {
+                    for (int c = 0; c < nc; ++c)
+                        out[c] = result(y, c);
+                    advect_block<kConstituents>(st, p, y, b0, n, old, out.data(), t);
+                } else {
+                    const float* rho_rows[3] = {old.row(-1, nc), old.row(0, nc), old.row(1, nc)};
+                    trace_block(st, p, y, b0, n, t, rho_rows);
+                    for (int c = 0; c < nc && t.local; ++c) {
+                        const Window w{{old.row(-1, c) + b0, old.row(0, c) + b0, old.row(1, c) + b0}};
+                        blend_block(t, w.rows[1], result(y, c) + b0, n,
+                                    [&](int k, int j) { return w.corner(k, j, t.left[j], t.up[j]); });
+                    }
+                }
                 if (!t.local)
                     throw Error(ErrorKind::internal, "advection: a back trace reached beyond its neighbours");
-                for (int c = 0; c < nc; ++c) {
-                    const Window w{{old.row(-1, c) + b0, old.row(0, c) + b0, old.row(1, c) + b0}};
-                    blend_block(t, w.rows[1], result(y, c) + b0, n,
-                                [&](int k, int j) { return w.corner(k, j, t.left[j], t.up[j]); });
-                }
                 newly_wet(st, t, y, b0, n, [&](int c, int sx, int sy) { return old.row(sy - y, c)[sx]; },
                           [&](int c) { return result(y, c); });
             }

@@ -2,39 +2,112 @@
 #include "sim/math.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace inkplay::sim::fast {
+
+namespace {
+
+/// fixture_rate() for one site, as selects; `active`: the site held water this
+/// step (else nothing moves).
+[[gnu::always_inline]] inline float site_rate(float r, float before, float glue, float mu, float xi, float eta,
+                                              int& active)
+{
+    const float loss = std::max(before - r, 0.f);
+    float F = before > 0.f ? loss / before : 0.f;
+    const float mu_star = clampf(mu + xi * glue, 0.f, 1.f);
+    const float t = clampf((r - 0.f) / (mu_star - 0.f), 0.f, 1.f);
+    const float shallow = mu_star <= 0.f ? (r < 0.f ? 0.f : 1.f) : t * t * (3.f - 2.f * t);
+    F = std::max(F * (1.f - shallow), eta);
+    F = r > 0.f ? F : 1.f;
+    active = (before > 0.f) | (r > 0.f);
+    return std::min(F, 1.f);
+}
+
+/// One constituent of one site: `rate` of its flow pigment settles into the
+/// fixture layer px where the site is active (`on`); returns rate x flow.
+[[gnu::always_inline]] inline float settle(float rate, bool on, float flow, float& flow_out, float& px)
+{
+    const float fixed_before = px;
+    const float moved = rate * flow;
+    px = select(on, fixed_before + moved, fixed_before);
+    flow_out = select(on, flow - moved, flow);
+    return moved;
+}
+
+/// h and rho_trim of one site once its constituents have settled `fixed` (h counts).
+[[gnu::always_inline]] inline void settled(bool on, float fixed, float r, float& h, float& trim)
+{
+    const float kept = trim;
+    h = select(on, h + fixed, h);
+    trim = select(on, kept < r ? r : kept, kept);  // std::max(kept, r)
+}
+
+/// fixture_row for NC constituents known when compiling: one loop, each site's
+/// rate and settled amount in registers.
+template <int NC>
+[[gnu::always_inline]] inline void fixture_sites(State& st, const InkParams& p, int y, int x0, int x1,
+                                                 const float* const* flow_in, float* const* flow_out)
+{
+    constexpr int glue = Channels{}.glue(), alpha = Channels{}.alpha();
+    static_assert(NC == Channels{}.count());
+    const float mu = p.mu, xi = p.xi, eta = p.eta;
+    const float* rho = st.rho.row(y);
+    const float* rho_prev = st.rho_prev.row(y);
+    float* h = st.h.row(y);
+    float* trim = st.rho_trim.row(y);
+    const float* in[NC];
+    float* out[NC];
+    float* px[NC];
+    for (int c = 0; c < NC; ++c) {
+        in[c] = flow_in[c];
+        out[c] = flow_out[c];
+        px[c] = st.px[c].row(y);
+    }
+#pragma GCC ivdep
+    for (int x = x0; x < x1; ++x) {
+        int active;
+        const float rate = site_rate(rho[x], rho_prev[x], in[glue][x], mu, xi, eta, active);
+        const bool on = active != 0;
+        float fixed = 0.f;
+        [&]<int... C>(std::integer_sequence<int, C...>) __attribute__((always_inline)) {
+            auto one = [&](auto c) __attribute__((always_inline)) {
+                const float moved = settle(rate, on, in[c][x], out[c][x], px[c][x]);
+                fixed = select(c != alpha, fixed + moved, fixed);  // h counts matter (pigment, glue), not coverage
+            };
+            (one(std::integral_constant<int, C>{}), ...);
+        }(std::make_integer_sequence<int, NC>{});
+        settled(on, fixed, rho[x], h[x], trim[x]);
+    }
+}
+
+}  // namespace
 
 INKPLAY_VECTOR_CLONES
 void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const float* const* flow_in,
                  float* const* flow_out)
 {
     const int nc = st.channels.count();
-    const int glue = st.channels.glue(), alpha = st.channels.alpha();
+    if (nc == Channels{}.count()) {
+        fixture_sites<Channels{}.count()>(st, p, y, x0, x1, flow_in, flow_out);
+        return;
+    }
+    const int alpha = st.channels.alpha();
     const float mu = p.mu, xi = p.xi, eta = p.eta;
     constexpr int kBlock = 256;
     float rate[kBlock], fixed[kBlock];
     int active[kBlock];  // 0 or 1: an int array vectorises where bool does not
     const float* rho = st.rho.row(y);
     const float* rho_prev = st.rho_prev.row(y);
-    const float* g = flow_in[glue];
+    const float* g = flow_in[st.channels.glue()];
     float* h = st.h.row(y);
     float* trim = st.rho_trim.row(y);
     for (int b0 = x0; b0 < x1; b0 += kBlock) {
         const int n = std::min(kBlock, x1 - b0);
 #pragma GCC ivdep
-        for (int j = 0; j < n; ++j) {  // fixture_rate(), as selects
+        for (int j = 0; j < n; ++j) {
             const int x = b0 + j;
-            const float r = rho[x], before = rho_prev[x];
-            const float loss = std::max(before - r, 0.f);
-            float F = before > 0.f ? loss / before : 0.f;
-            const float mu_star = clampf(mu + xi * g[x], 0.f, 1.f);
-            const float t = clampf((r - 0.f) / (mu_star - 0.f), 0.f, 1.f);
-            const float shallow = mu_star <= 0.f ? (r < 0.f ? 0.f : 1.f) : t * t * (3.f - 2.f * t);
-            F = std::max(F * (1.f - shallow), eta);
-            F = r > 0.f ? F : 1.f;
-            rate[j] = std::min(F, 1.f);
-            active[j] = (before > 0.f) | (r > 0.f);  // else never wet this step: nothing moves
+            rate[j] = site_rate(rho[x], rho_prev[x], g[x], mu, xi, eta, active[j]);
             fixed[j] = 0.f;
         }
         for (int c = 0; c < nc; ++c) {
@@ -44,22 +117,13 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
             const bool counts = c != alpha;  // h counts matter (pigment, glue), not coverage
 #pragma GCC ivdep
             for (int j = 0; j < n; ++j) {
-                const float flow = pf_in[j], fixed_before = px[j];
-                const float moved = rate[j] * flow;
-                const bool on = active[j] != 0;
-                px[j] = select(on, fixed_before + moved, fixed_before);
-                pf_out[j] = select(on, flow - moved, flow);
+                const float moved = settle(rate[j], active[j] != 0, pf_in[j], pf_out[j], px[j]);
                 fixed[j] = select(counts, fixed[j] + moved, fixed[j]);
             }
         }
 #pragma GCC ivdep
-        for (int j = 0; j < n; ++j) {
-            const int x = b0 + j;
-            const bool on = active[j] != 0;
-            const float kept = trim[x], r = rho[x];
-            h[x] = select(on, h[x] + fixed[j], h[x]);
-            trim[x] = select(on, kept < r ? r : kept, kept);  // std::max(kept, r)
-        }
+        for (int j = 0; j < n; ++j)
+            settled(active[j] != 0, fixed[j], rho[b0 + j], h[b0 + j], trim[b0 + j]);
     }
 }
 

@@ -85,6 +85,9 @@ bool can_advect_in_place(const InkParams& p, bool periodic);
 /// the tile row's first and last rows, which the tile rows above and below still
 /// read, go to `edges` (nc planes of width x 2 tiles_y rows: rows 2 ty and 2 ty + 1).
 /// Every tile row can run at once; fixture_kept_rows() finishes them afterwards.
+/// For the default ink's five constituents a block's trace, weights and blends run
+/// in one loop (fixture_row likewise), each site's trace in registers; other counts
+/// take the same per-site arithmetic in passes over a block.
 void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, std::vector<Plane>& edges);
 /// The fixture of a tile row's first and last rows from `edges`, once every tile
 /// row has run advect_fixture_in_place().
