@@ -159,12 +159,13 @@ Result lbm_case(int w, int h, int threads, bool quick)
             });
             const auto lattice = sim::fast::streamed_lattice(st);
             for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
-                sim::fast::stream_band(st, p, lattice, band, &b);
+                sim::fast::stream_band(st, p, lattice, st.rho_prev, band, &b);
             });
             for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
-                sim::fast::macroscopic(st, lattice, p, sim::fast::last_row(band.tiles[0]), b);
+                sim::fast::macroscopic(st, lattice, st.rho_prev, p, sim::fast::last_row(band.tiles[0]), b);
             });
             sim::fast::rename_streamed_planes(st);
+            std::swap(st.rho, st.rho_prev);
         }
     }, quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
     double bytes = 0;

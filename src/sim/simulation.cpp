@@ -259,14 +259,22 @@ void Simulation::stream_in_place()
     const std::array<Plane*, d2q9::q> lattice = fast::streamed_lattice(st);
     if (st.periodic) {  // links wrap around into rows already updated: all links first
         for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::stream_links(st, p, tile, books); });
-        for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::macroscopic(st, lattice, p, tile, books); });
-        fast::rename_streamed_planes(st);
-        return;
+        for_tiles(m_active,
+                  [&](Tile tile, TileBooks& books) { fast::macroscopic(st, lattice, st.rho_prev, p, tile, books); });
+    } else {
+        parallel_for_index(m_rows.size(), [&](size_t r) {
+            fast::stream_band(st, p, lattice, st.rho_prev, m_rows[r], m_books.data());
+        });
+        // The last rows, once the tile row below has streamed.
+        for_tiles(m_active, [&](Tile tile, TileBooks& books) {
+            fast::macroscopic(st, lattice, st.rho_prev, p, fast::last_row(tile), books);
+        });
     }
-    parallel_for_index(m_rows.size(), [&](size_t r) { fast::stream_band(st, p, lattice, m_rows[r], m_books.data()); });
-    // The last rows, once the tile row below has streamed.
-    for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::macroscopic(st, lattice, p, fast::last_row(tile), books); });
     fast::rename_streamed_planes(st);
+    // The new rho went to rho_prev's plane; the old one, which the flow phases started
+    // from, becomes rho_prev (fast::seep does not copy it). A tile that did not run
+    // is dry in both (Simulation.h: it held no water for two steps).
+    std::swap(st.rho, st.rho_prev);
 }
 
 void Simulation::check_divergence() const

@@ -14,14 +14,15 @@ std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused, int tile_height)
     };
     if (fused)
         return {
-            phase("seep", 2 * f + mask, f, f),
+            // s, rho, deposited mask; the mask in place (s, rho, f, pf only where water
+            // seeps; rho_prev is the plane the last step's rho left: no copy)
+            phase("seep", 2 * f + mask, mask, 0),
             // blocking's rho, G, A, P, h, glue, and the tiles' last rows collided (f in
             // place); kappa, pinned fresh
             phase("blocking+collide (tiles' last rows)", 6 * f + q * f / tile_height, q * f / tile_height, f + mask),
             // collide's rho and f, streaming's kappa, pinned (+ neighbour rows), row by
-            // row: f in place, rho too (read by collide, written by macroscopic), ux, uy
-            // fresh
-            phase("collide+stream+macroscopic", f + f + mask + q * f, q * f + f, 2 * f),
+            // row: f in place; rho (into rho_prev's plane), ux, uy fresh
+            phase("collide+stream+macroscopic", f + f + mask + q * f, q * f, 3 * f),
             // the tiles' last rows once more: f in place, rho, ux, uy fresh
             phase("macroscopic (tiles' last rows)", q * f / tile_height, q * f / tile_height, 3 * f / tile_height),
             // advection's rho, rho_prev, ux, uy, pf; fixture's px, h, rho_trim (the rest

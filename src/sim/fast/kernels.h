@@ -39,14 +39,19 @@ struct TileRow {
 void blocking(State& st, const InkParams& p, Tile tile);
 /// = sim::collide.
 void collide(State& st, const InkParams& p, Tile tile);
-/// = sim::seep when no velocity is imposed this step (else the plain seep runs).
+/// = sim::seep when no velocity is imposed this step (else the plain seep runs),
+/// except that rho_prev is left alone: the fast path's macroscopic update writes the
+/// new rho into rho_prev's plane and then swaps the two (Simulation::stream_in_place),
+/// so that rho_prev holds the rho the flow phases started from without a copy.
 void seep(State& st, const InkParams& p, Tile tile, TileBooks& books);
 /// = sim::macroscopic on the distributions f[i] (the streamed lattice wherever it is:
-/// streamed_lattice()). The books: the tile's first bad site in row-major order
-/// whatever order its parts come in, the evaporation summed per row in ordered_sum's
-/// order (stream_link.h; the plain phase adds site by site: the books may differ in
-/// the last bits, the state does not).
-void macroscopic(State& st, const std::array<Plane*, d2q9::q>& f, const InkParams& p, Tile tile, TileBooks& books);
+/// streamed_lattice()), the new rho written to `rho_new`, not to st.rho, which
+/// blocking and collision still read on rows not yet updated. The books: the tile's
+/// first bad site in row-major order whatever order its parts come in, the
+/// evaporation summed per row in ordered_sum's order (stream_link.h; the plain phase
+/// adds site by site: the books may differ in the last bits, the state does not).
+void macroscopic(State& st, const std::array<Plane*, d2q9::q>& f, Plane& rho_new, const InkParams& p, Tile tile,
+                 TileBooks& books);
 
 /// Streaming in place (the values of sim::stream, without its second lattice).
 /// Streaming mixes the two values of each link, f_i(x - e_i) and f_opp(x) (eq. 9),
@@ -67,8 +72,8 @@ void rename_streamed_planes(State& st);
 /// its last row must be collided before the tile row below streams into it (the
 /// caller does that with the blocking pass) and gets its macroscopic update once
 /// the tile row below has streamed (last_row()). `books` is indexed by tile index.
-void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice, const TileRow& row,
-                 TileBooks* books);
+void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice, Plane& rho_new,
+                 const TileRow& row, TileBooks* books);
 /// The last row of a tile.
 inline Tile last_row(Tile tile) { return {tile.x0, tile.x1, tile.y1 - 1, tile.y1}; }
 /// = sim::advect (the plain phase on a periodic canvas).

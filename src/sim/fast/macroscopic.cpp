@@ -69,7 +69,8 @@ template <int... I>
 }  // namespace
 
 INKPLAY_VECTOR_CLONES
-void macroscopic(State& st, const std::array<Plane*, d2q9::q>& lattice, const InkParams& p, Tile tile, TileBooks& books)
+void macroscopic(State& st, const std::array<Plane*, d2q9::q>& lattice, Plane& rho_new, const InkParams& p, Tile tile,
+                 TileBooks& books)
 {
     BlockNotes notes;
     for (int y = tile.y0; y < tile.y1; ++y) {
@@ -80,7 +81,7 @@ void macroscopic(State& st, const std::array<Plane*, d2q9::q>& lattice, const In
         int water = 0;
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
             const int n = std::min(kBlock, tile.x1 - b0);
-            macroscopic_block(f, st.rho.row(y), st.ux.row(y), st.uy.row(y), b0, n, p, notes, water,
+            macroscopic_block(f, rho_new.row(y), st.ux.row(y), st.uy.row(y), b0, n, p, notes, water,
                               std::make_integer_sequence<int, d2q9::q>());
             int any_bad = 0;
             for (int j = 0; j < n; ++j)

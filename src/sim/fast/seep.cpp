@@ -15,7 +15,6 @@ void seep(State& st, const InkParams& p, Tile tile, TileBooks& books)
     for (int y = tile.y0; y < tile.y1; ++y) {
         float* s = st.s.row(y);
         float* rho = st.rho.row(y);
-        float* rho_prev = st.rho_prev.row(y);
         std::uint8_t* deposited = st.deposited.row(y);
         bool water = false;
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
@@ -47,16 +46,17 @@ void seep(State& st, const InkParams& p, Tile tile, TileBooks& books)
             }
             int wet_surface = 0;
 #pragma GCC ivdep
-            for (int j = 0; j < n; ++j) {
+            for (int j = 0; j < n && seeping; ++j) {
                 const int x = b0 + j;
                 const bool seeps = phi[j] > 0.f;
-                const float surface = select(seeps, s[x] - phi[j], s[x]);
-                const float r = select(seeps, rho[x] + phi[j], rho[x]);
-                s[x] = surface;
-                rho[x] = r;
-                rho_prev[x] = r;
+                s[x] = select(seeps, s[x] - phi[j], s[x]);
+                rho[x] = select(seeps, rho[x] + phi[j], rho[x]);
+            }
+#pragma GCC ivdep
+            for (int j = 0; j < n; ++j) {
+                const int x = b0 + j;
                 deposited[x] = 0;  // no velocity to impose this step (the plain seep does that)
-                wet_surface |= surface != 0.f;
+                wet_surface |= s[x] != 0.f;
             }
             water |= wet_surface != 0;
         }

@@ -118,8 +118,8 @@ void rename_streamed_planes(State& st)
         std::swap(st.f[i], st.f[d2q9::opposite[i]]);
 }
 
-void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice, const TileRow& row,
-                 TileBooks* books)
+void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice, Plane& rho_new,
+                 const TileRow& row, TileBooks* books)
 {
     const int y0 = row.tiles[0].y0, y1 = row.tiles[0].y1;
     for (int y = y0; y < y1; ++y) {
@@ -133,7 +133,8 @@ void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q
         // of the tiles to its right.
         if (y > y0)
             for (size_t k = 0; k < row.tiles.size(); ++k)
-                fast::macroscopic(st, lattice, p, Tile{row.tiles[k].x0, row.tiles[k].x1, y - 1, y}, books[row.index[k]]);
+                fast::macroscopic(st, lattice, rho_new, p, Tile{row.tiles[k].x0, row.tiles[k].x1, y - 1, y},
+                                  books[row.index[k]]);
     }
 }
 
