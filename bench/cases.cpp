@@ -159,7 +159,7 @@ Result lbm_case(int w, int h, int threads, bool quick)
             });
             const auto lattice = sim::fast::streamed_lattice(st);
             for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
-                sim::fast::stream_band(st, p, lattice, st.rho_prev, band, &b);
+                sim::fast::stream_band(st, p, lattice, st.rho_prev, band, &b, false);
             });
             for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
                 sim::fast::macroscopic(st, lattice, st.rho_prev, p, sim::fast::last_row(band.tiles[0]), b);
@@ -172,11 +172,14 @@ Result lbm_case(int w, int h, int threads, bool quick)
     for (const auto& phase : sim::step_traffic({}, false))
         if (g_reference && (phase.phase == "collide" || phase.phase == "stream" || phase.phase == "macroscopic"))
             bytes += phase.total();
-    for (const auto& phase : sim::step_traffic({}, true, 16))  // bands of 16 rows
-        if (!g_reference && (phase.phase.rfind("collide+", 0) == 0 || phase.phase.rfind("macroscopic (", 0) == 0))
-            bytes += phase.total();
-    if (!g_reference)  // the bands' last rows collided apart: rho, f read, f in place
-        bytes += (4.0 + 2 * sim::d2q9::q * 4.0) / 16;
+    if (!g_reference) {  // sim/traffic.cpp's accounting of the fast sweep, without blocking, bands of 16 rows
+        const double f = 4, q = sim::d2q9::q, mask = 1, band = 16;
+        bytes += f + f + mask + q * f  // the sweep reads rho (collision), kappa, pinned, f
+                 + q * f               // f in place
+                 + 2 * 3 * f;          // rho, ux, uy fresh (and their write-allocate)
+        bytes += (f + 2 * q * f) / band;                  // the bands' last rows collided apart
+        bytes += (q * f + q * f + 2 * 3 * f) / band;      // and their macroscopic update
+    }
     return make("lbm", w, h, threads, t, bytes);
 }
 

@@ -224,17 +224,19 @@ void Simulation::fused_phases()
     // another on a tile while its planes are in cache. That is safe where no phase of
     // the pair reads, on a neighbouring tile, a plane the other writes: collide writes
     // only its own f, which blocking never reads; fixture only its own advected pf,
-    // px, h and rho_trim, which advection never reads. Collision, streaming (in place,
-    // link by link) and the macroscopic update sweep a tile row at a time, row by row
-    // (fast::stream_band); advection and fixture too, in place where they can
+    // px, h and rho_trim, which advection never reads. Blocking, collision, streaming
+    // (in place, link by link) and the macroscopic update sweep a tile row at a time,
+    // row by row (fast::stream_band); advection and fixture too, in place where they can
     // (fast::advect_fixture_in_place). Same bits.
     State& st = m_state;
     const InkParams& p = m_params;
     for_tiles(m_active, [&](Tile tile, TileBooks&) {
-        fast::blocking(st, p, tile);
-        // The rest of the tile collides as it streams (fast::stream_band); its last
-        // row now, before the tile row below streams into it.
-        fast::collide(st, p, st.periodic ? tile : fast::last_row(tile));
+        // The rest of the tile is blocked and collides as it streams
+        // (fast::stream_band); its last row now, before the tile row below streams
+        // into it.
+        const Tile now = st.periodic ? tile : fast::last_row(tile);
+        fast::blocking(st, p, now);
+        fast::collide(st, p, now);
     });
     stream_in_place();
     check_divergence();

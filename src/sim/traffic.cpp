@@ -12,17 +12,21 @@ std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused, int tile_height)
     auto phase = [](std::string name, double read, double in_place, double fresh) {
         return PhaseTraffic{std::move(name), read, in_place + fresh, fresh};
     };
+    const double rest = 1 - 1.0 / tile_height;  // rows a tile row's sweep blocks and collides
     if (fused)
         return {
             // s, rho, deposited mask; the mask in place (s, rho, f, pf only where water
             // seeps; rho_prev is the plane the last step's rho left: no copy)
             phase("seep", 2 * f + mask, mask, 0),
-            // blocking's rho, G, A, P, h, glue, and the tiles' last rows collided (f in
+            // the tiles' last rows: blocking's rho, G, A, P, h, glue, collision's f (in
             // place); kappa, pinned fresh
-            phase("blocking+collide (tiles' last rows)", 6 * f + q * f / tile_height, q * f / tile_height, f + mask),
-            // collide's rho and f, streaming's kappa, pinned (+ neighbour rows), row by
-            // row: f in place; rho (into rho_prev's plane), ux, uy fresh
-            phase("collide+stream+macroscopic", f + f + mask + q * f, q * f, 3 * f),
+            phase("blocking+collide (tiles' last rows)", (6 * f + q * f) / tile_height, q * f / tile_height,
+                  (f + mask) / tile_height),
+            // the other rows blocked (rho, G, A, P, h, glue; kappa, pinned fresh) and
+            // collided, every row streamed (f, and the last rows' kappa, pinned) and
+            // updated, row by row: f in place; rho (into rho_prev's plane), ux, uy fresh
+            phase("blocking+collide+stream+macroscopic", rest * 6 * f + q * f + (f + mask) / tile_height, q * f,
+                  3 * f + rest * (f + mask)),
             // the tiles' last rows once more: f in place, rho, ux, uy fresh
             phase("macroscopic (tiles' last rows)", q * f / tile_height, q * f / tile_height, 3 * f / tile_height),
             // advection's rho, rho_prev, ux, uy, pf; fixture's px, h, rho_trim (the rest

@@ -65,15 +65,18 @@ inline constexpr int kOwnedDirections[4] = {2, 3, 6, 7};  ///< e = (1,0), (0,1),
 void stream_links(State& st, const InkParams& p, Tile tile, TileBooks& books);
 std::array<Plane*, d2q9::q> streamed_lattice(State& st);
 void rename_streamed_planes(State& st);
-/// Collision, streaming and the macroscopic update of one tile row (= sim::collide,
-/// sim::stream, sim::macroscopic) row by row in one sweep, while the rows are in
-/// cache: collide row y, stream its links (which reach row y-1), then update row
-/// y-1, whose links are all done. Two rows of each tile are left to other passes:
-/// its last row must be collided before the tile row below streams into it (the
-/// caller does that with the blocking pass) and gets its macroscopic update once
-/// the tile row below has streamed (last_row()). `books` is indexed by tile index.
+/// Blocking, collision, streaming and the macroscopic update of one tile row
+/// (= sim::blocking, sim::collide, sim::stream, sim::macroscopic) row by row in one
+/// sweep, while the rows are in cache: block and collide row y, stream its links
+/// (which reach row y-1), then update row y-1, whose links are all done. Blocking
+/// reads rho of rows y-1 .. y+1 as the step found it: macroscopic writes to
+/// `rho_new`. Two rows of each tile are left to other passes: its last row must be
+/// blocked and collided before the tile row below streams into it (the caller does
+/// that first) and gets its macroscopic update once the tile row below has streamed
+/// (last_row()). `books` is indexed by tile index. With `block` false, kappa and the
+/// pinning mask are left as they are (the benchmark's plain-LBM case).
 void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice, Plane& rho_new,
-                 const TileRow& row, TileBooks* books);
+                 const TileRow& row, TileBooks* books, bool block = true);
 /// The last row of a tile.
 inline Tile last_row(Tile tile) { return {tile.x0, tile.x1, tile.y1 - 1, tile.y1}; }
 /// = sim::advect (the plain phase on a periodic canvas).

@@ -119,14 +119,17 @@ void rename_streamed_planes(State& st)
 }
 
 void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice, Plane& rho_new,
-                 const TileRow& row, TileBooks* books)
+                 const TileRow& row, TileBooks* books, bool block)
 {
     const int y0 = row.tiles[0].y0, y1 = row.tiles[0].y1;
     for (int y = y0; y < y1; ++y) {
         for (size_t k = 0; k < row.tiles.size(); ++k) {
             const Tile segment{row.tiles[k].x0, row.tiles[k].x1, y, y + 1};
-            if (y < y1 - 1)  // (the last row was collided before any tile row streamed)
+            if (y < y1 - 1) {  // (the last row was done before any tile row streamed)
+                if (block)
+                    fast::blocking(st, p, segment);
                 fast::collide(st, p, segment);
+            }
             fast::stream_links(st, p, segment, books[row.index[k]]);
         }
         // Row y-1 has had every link into it: its own, row y's (just now), and those
