@@ -242,6 +242,17 @@ template <typename Corner>
     }
 }
 
+/// Whether any of n sites holds water (rho > 0): else advection keeps them all, and a
+/// block of a dry tile next to a wet one (the tiles that run around a stroke) costs
+/// a copy.
+[[gnu::always_inline]] inline bool any_wet(const float* rho, int n)
+{
+    int wet = 0;
+    for (int j = 0; j < n; ++j)
+        wet |= rho[j] > 0.f;
+    return wet != 0;
+}
+
 /// f(c) for each constituent c < NC, c a compile-time constant.
 template <int NC, typename F> [[gnu::always_inline]] inline void each_constituent(F&& f)
 {
@@ -440,6 +451,11 @@ void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, 
                     n = std::min(n, kEdge);
                 else if (b0 + n == width && n > kEdge)
                     n -= kEdge;
+                if (!any_wet(st.rho.row(y) + b0, n)) {  // every site kept (kKeep): its old pigment
+                    for (int c = 0; c < nc; ++c)
+                        std::copy(st.pf[c].row(y) + b0, st.pf[c].row(y) + b0 + n, result(y, c) + b0);
+                    continue;
+                }
                 old.at(st, y, b0, n);
                 if (nc == kConstituents) {
                     for (int c = 0; c < nc; ++c)

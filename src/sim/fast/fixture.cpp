@@ -88,6 +88,19 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
                  float* const* flow_out)
 {
     const int nc = st.channels.count();
+    // No site that held water this step (fixture_rate's inactive sites): nothing
+    // settles, the flow pigment stays as it is (the dry tiles around a stroke).
+    const float* rho = st.rho.row(y);
+    const float* rho_prev = st.rho_prev.row(y);
+    int any_active = 0;
+    for (int x = x0; x < x1; ++x)
+        any_active |= (rho_prev[x] > 0.f) | (rho[x] > 0.f);
+    if (!any_active) {
+        for (int c = 0; c < nc; ++c)
+            if (flow_in[c] != flow_out[c])
+                std::copy(flow_in[c] + x0, flow_in[c] + x1, flow_out[c] + x0);
+        return;
+    }
     if (nc == Channels{}.count()) {
         fixture_sites<Channels{}.count()>(st, p, y, x0, x1, flow_in, flow_out);
         return;
@@ -97,8 +110,6 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
     constexpr int kBlock = 256;
     float rate[kBlock], fixed[kBlock];
     int active[kBlock];  // 0 or 1: an int array vectorises where bool does not
-    const float* rho = st.rho.row(y);
-    const float* rho_prev = st.rho_prev.row(y);
     const float* g = flow_in[st.channels.glue()];
     float* h = st.h.row(y);
     float* trim = st.rho_trim.row(y);
