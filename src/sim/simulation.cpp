@@ -59,7 +59,6 @@ void Simulation::set_tiling(int tile_width, int tile_height, bool skip_dry)
                                std::min(h, (ty + 1) * tile_height)});
         }
     m_books.assign(m_tiles.size(), {});
-    m_tile_width = tile_width;
     m_row_edges.clear();  // the advected first and last rows of every tile row (in-place advection)
     for (int c = 0; c < m_state.channels.count(); ++c)
         m_row_edges.emplace_back(w, 2 * m_tiles_y, Plane::Uninitialized{});
@@ -91,7 +90,11 @@ void Simulation::scan_for_water()
         bool water = false;
         for (int y = tile.y0; y < tile.y1 && !water; ++y)
             for (int x = tile.x0; x < tile.x1 && !water; ++x) {
-                water = st.s.at(x, y) != 0.f || st.rho.at(x, y) != 0.f || st.deposited.at(x, y);
+                // (rho_prev too: a tile whose water left in the last step still runs
+                // once more, as it would have with the scheduler's memory; the fast
+                // path's rho is rho_prev's plane after the step)
+                water = st.s.at(x, y) != 0.f || st.rho.at(x, y) != 0.f || st.rho_prev.at(x, y) != 0.f
+                        || st.deposited.at(x, y);
                 for (int i = 0; i < d2q9::q; ++i)
                     water |= st.f[i].at(x, y) != 0.f || (lattice && m_scratch.f[i].at(x, y) != 0.f);
             }
@@ -109,17 +112,11 @@ void Simulation::plan_step()
         m_active = m_all;
     else
         find_active_tiles();
-    m_tile_active.assign(m_tiles.size(), 0);
-    for (int t : m_active)
-        m_tile_active[t] = 1;
     m_rows.clear();  // m_active is in tile order: a new tile row starts a new entry
     for (int t : m_active) {
         if (m_rows.empty() || m_rows.back().ty != t / m_tiles_x) {
             fast::TileRow& row = m_rows.emplace_back();
             row.ty = t / m_tiles_x;
-            row.active = m_tile_active.data();
-            row.tiles_x = m_tiles_x;
-            row.tile_width = m_tile_width;
         }
         m_rows.back().tiles.push_back(m_tiles[t]);
         m_rows.back().index.push_back(t);

@@ -98,10 +98,8 @@ private:
     std::vector<TileBooks> m_books;
     std::vector<std::uint8_t> m_water_now, m_water_before;  ///< per tile, end of the last two steps
     std::vector<int> m_active, m_all;
-    std::vector<std::uint8_t> m_tile_active;  ///< 1 for the tiles in m_active
     std::vector<fast::TileRow> m_rows;        ///< m_active cut into tile rows (stream_band, in-place advection)
-    std::vector<Plane> m_row_edges;  ///< fast::advect_fixture_in_place's copies
-    int m_tile_width = 1;
+    std::vector<Plane> m_row_edges;  ///< fast::advect_fixture_in_place's held-back rows
     int m_last_active = 0;
 };
 

@@ -5,7 +5,10 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <functional>
+#include <vector>
 
 #include <tbb/global_control.h>
 
@@ -93,4 +96,59 @@ TEST_CASE("a_state_changed_by_hand_is_rescanned")
     sim.step();
     CHECK(sim.active_tiles() == 9);
     CHECK(sim.state().rho.at(40, 40) > 0.f);
+}
+
+TEST_CASE("a_simulation_rebuilt_from_its_state_continues_with_the_same_bits")
+{
+    // What a resumed checkpoint does: a new Simulation from the state alone, without
+    // the scheduler's memory of which tiles held water a step ago. A thin wash over
+    // the whole canvas that evaporates everywhere in the same step, and strokes that
+    // spread and dry out, rebuilt around the steps where tiles fall dry.
+    struct Scene {
+        sim::InkParams params;
+        int steps;
+        std::vector<int> rebuild_after;
+        std::function<void(sim::Simulation&)> start;
+    };
+    sim::InkParams wash = default_params();
+    wash.epsilon_s = 0.01f;
+    sim::InkParams strokes = default_params();
+    strokes.epsilon_s = 0.004f;
+    const std::vector<Scene> scenes = {
+        {wash, 12, {1, 2, 3, 4, 5, 6, 7},
+         [](sim::Simulation& sim) {
+             uniform_paper(sim);
+             sim::Stamp stamp(150, 90);
+             stamp.water.fill(0.035f);
+             sim.deposit(stamp);
+         }},
+        {strokes, 200, {40, 120, 160},
+         [](sim::Simulation& sim) {
+             textured_paper(sim, 4);
+             sim.deposit(disc_stamp(150, 90, 40, 40, 10, 2.f));
+         }},
+    };
+    for (const Scene& scene : scenes) {
+        auto begin = [&]() {
+            sim::Simulation sim(150, 90, scene.params);
+            sim.set_tiling(10, 10);
+            scene.start(sim);
+            return sim;
+        };
+        sim::Simulation whole = begin();
+        std::vector<sim::State> kept;
+        for (int i = 1; i <= scene.steps; ++i) {
+            whole.step();
+            if (std::find(scene.rebuild_after.begin(), scene.rebuild_after.end(), i) != scene.rebuild_after.end())
+                kept.push_back(whole.state());
+        }
+        for (size_t k = 0; k < kept.size(); ++k) {
+            sim::Simulation resumed(kept[k], scene.params);
+            resumed.set_tiling(10, 10);
+            for (int i = scene.rebuild_after[k]; i < scene.steps; ++i)
+                resumed.step();
+            CHECK_MESSAGE(same_state(resumed.state(), whole.state()), "rebuilt after step " << scene.rebuild_after[k]);
+            CHECK(same_bits(resumed.state().rho_prev, whole.state().rho_prev));
+        }
+    }
 }

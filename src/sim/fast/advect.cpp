@@ -14,11 +14,11 @@ namespace inkplay::sim::fast {
 namespace {
 
 constexpr int kBlock = 128;
-constexpr int kEdge = 16;
+constexpr int kEdge = 16;  ///< sites at either side of the canvas advected in short blocks
 /// The constituents of the default ink (three pigments, glue, alpha): the count
 /// the in-place advection's fused loop is compiled for; other counts take the
 /// block path.
-constexpr int kConstituents = Channels{}.count();  ///< sites at either side of the canvas advected in short blocks
+constexpr int kConstituents = Channels{}.count();
 
 /// sim::advect's back trace (eq. 15) for a block of sites, branch-free so that it
 /// vectorises: every corner computed, a dry corner contributing an exact +0 where the

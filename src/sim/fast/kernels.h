@@ -25,14 +25,11 @@ namespace inkplay::sim::fast {
     return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & m) | (std::bit_cast<std::uint32_t>(b) & ~m));
 }
 
-/// The active tiles of one tile row, left to right, and where the others are.
+/// The active tiles of one tile row, left to right.
 struct TileRow {
     int ty = 0;
     std::vector<Tile> tiles;
     std::vector<int> index;  ///< the tiles' indices (for their books)
-    const std::uint8_t* active = nullptr;  ///< per tile, row-major
-    int tiles_x = 0, tile_width = 1;
-    bool active_at(int tile_row, int x) const { return active[tile_row * tiles_x + x / tile_width] != 0; }
 };
 
 /// = sim::blocking.
