@@ -15,10 +15,6 @@ namespace {
 
 constexpr int kBlock = 128;
 constexpr int kEdge = 16;  ///< sites at either side of the canvas advected in short blocks
-/// The constituents of the default ink (three pigments, glue, alpha): the count
-/// the in-place advection's fused loop is compiled for; other counts take the
-/// block path.
-constexpr int kConstituents = Channels{}.count();
 
 /// sim::advect's back trace (eq. 15) for a block of sites, branch-free so that it
 /// vectorises: every corner computed, a dry corner contributing an exact +0 where the
@@ -253,14 +249,6 @@ template <typename Corner>
     return wet != 0;
 }
 
-/// f(c) for each constituent c < NC, c a compile-time constant.
-template <int NC, typename F> [[gnu::always_inline]] inline void each_constituent(F&& f)
-{
-    [&]<int... C>(std::integer_sequence<int, C...>) __attribute__((always_inline)) {
-        (f(std::integral_constant<int, C>{}), ...);
-    }(std::make_integer_sequence<int, NC>{});
-}
-
 /// Eq. 14 for the few sites of a block wet for the first time: the pigment of the
 /// water that streamed in, weighted by its distributions (f_0 brought none).
 /// `before(c, sx, sy)`: constituent c at a neighbour before advection; `out(c)`: the
@@ -457,10 +445,10 @@ void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, 
                     continue;
                 }
                 old.at(st, y, b0, n);
-                if (nc == kConstituents) {
+                if (nc == kDefaultConstituents) {
                     for (int c = 0; c < nc; ++c)
                         out[c] = result(y, c);
-                    advect_block<kConstituents>(st, p, y, b0, n, old, out.data(), t);
+                    advect_block<kDefaultConstituents>(st, p, y, b0, n, old, out.data(), t);
                 } else {
                     const float* rho_rows[3] = {old.row(-1, nc), old.row(0, nc), old.row(1, nc)};
                     trace_block(st, p, y, b0, n, t, rho_rows);

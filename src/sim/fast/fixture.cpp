@@ -43,14 +43,12 @@ namespace {
     trim = select(on, kept < r ? r : kept, kept);  // std::max(kept, r)
 }
 
-/// fixture_row for NC constituents known when compiling: one loop, each site's
-/// rate and settled amount in registers.
-template <int NC>
+/// fixture_row for the default ink's constituents: one loop, each site's rate and
+/// settled amount in registers.
 [[gnu::always_inline]] inline void fixture_sites(State& st, const InkParams& p, int y, int x0, int x1,
                                                  const float* const* flow_in, float* const* flow_out)
 {
-    constexpr int glue = Channels{}.glue(), alpha = Channels{}.alpha();
-    static_assert(NC == Channels{}.count());
+    constexpr int NC = kDefaultConstituents, glue = Channels{}.glue(), alpha = Channels{}.alpha();
     const float mu = p.mu, xi = p.xi, eta = p.eta;
     const float* rho = st.rho.row(y);
     const float* rho_prev = st.rho_prev.row(y);
@@ -70,13 +68,10 @@ template <int NC>
         const float rate = site_rate(rho[x], rho_prev[x], in[glue][x], mu, xi, eta, active);
         const bool on = active != 0;
         float fixed = 0.f;
-        [&]<int... C>(std::integer_sequence<int, C...>) __attribute__((always_inline)) {
-            auto one = [&](auto c) __attribute__((always_inline)) {
-                const float moved = settle(rate, on, in[c][x], out[c][x], px[c][x]);
-                fixed = select(c != alpha, fixed + moved, fixed);  // h counts matter (pigment, glue), not coverage
-            };
-            (one(std::integral_constant<int, C>{}), ...);
-        }(std::make_integer_sequence<int, NC>{});
+        each_constituent<NC>([&](auto c) __attribute__((always_inline)) {
+            const float moved = settle(rate, on, in[c][x], out[c][x], px[c][x]);
+            fixed = select(c != alpha, fixed + moved, fixed);  // h counts matter (pigment, glue), not coverage
+        });
         settled(on, fixed, rho[x], h[x], trim[x]);
     }
 }
@@ -101,8 +96,8 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
                 std::copy(flow_in[c] + x0, flow_in[c] + x1, flow_out[c] + x0);
         return;
     }
-    if (nc == Channels{}.count()) {
-        fixture_sites<Channels{}.count()>(st, p, y, x0, x1, flow_in, flow_out);
+    if (nc == kDefaultConstituents) {
+        fixture_sites(st, p, y, x0, x1, flow_in, flow_out);
         return;
     }
     const int alpha = st.channels.alpha();

@@ -12,6 +12,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace inkplay::sim::fast {
@@ -23,6 +24,20 @@ namespace inkplay::sim::fast {
 {
     const std::uint32_t m = 0u - std::uint32_t(c);
     return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & m) | (std::bit_cast<std::uint32_t>(b) & ~m));
+}
+
+/// The constituents of the default ink (three pigments, glue, alpha): the count the
+/// fused advection and fixture loops are compiled for; other counts take their block
+/// kernels.
+inline constexpr int kDefaultConstituents = Channels{}.count();
+
+/// f(c) for each constituent c < NC, c a compile-time constant (an unrolled loop the
+/// vectoriser sees as straight-line code).
+template <int NC, typename F> [[gnu::always_inline]] inline void each_constituent(F&& f)
+{
+    [&]<int... C>(std::integer_sequence<int, C...>) __attribute__((always_inline)) {
+        (f(std::integral_constant<int, C>{}), ...);
+    }(std::make_integer_sequence<int, NC>{});
 }
 
 /// The active tiles of one tile row, left to right.
