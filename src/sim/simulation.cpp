@@ -159,11 +159,15 @@ void Simulation::deposit(const Stamp& stamp)
         scan_for_water();
     for (auto& b : m_books)
         b = {};
-    for_tiles(m_all, [&](Tile tile, TileBooks& books) { sim::deposit(m_state, m_params, stamp, tile, books); });
+    for_tiles(m_all, [&](Tile tile, TileBooks& books) {
+        if (m_reference)
+            sim::deposit(m_state, m_params, stamp, tile, books);
+        else
+            fast::deposit(m_state, m_params, stamp, tile, books);
+    });
     for (size_t t = 0; t < m_tiles.size(); ++t)
         m_water_now[t] |= m_books[t].water;
     m_pending_velocity = stamp.velocity;
-    m_fresh_deposit = true;
 }
 
 void Simulation::step()
@@ -175,12 +179,11 @@ void Simulation::step()
         m_books[t] = {};
     const std::array<Plane, 2>* velocity = m_pending_velocity ? &*m_pending_velocity : nullptr;
     const bool impose = velocity || p.initial_velocity[0] != 0.f || p.initial_velocity[1] != 0.f;
-    if (m_reference || (impose && m_fresh_deposit))  // only the plain seep imposes a frame's velocity
+    if (m_reference)
         for_tiles(m_active, [&](Tile tile, TileBooks& books) { seep(st, p, velocity, tile, books); });
     else
-        for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::seep(st, p, tile, books); });
+        for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::seep(st, p, velocity, impose, tile, books); });
     m_pending_velocity.reset();
-    m_fresh_deposit = false;
     if (m_reference)
         reference_phases();
     else

@@ -85,7 +85,6 @@ private:
 
     State m_state;
     bool m_reference = false;
-    bool m_fresh_deposit = false;  ///< deposited since the last step: sites may await a velocity
     InkParams m_params;
     Scratch m_scratch;
     std::optional<std::array<Plane, 2>> m_pending_velocity;

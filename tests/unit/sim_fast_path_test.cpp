@@ -139,7 +139,29 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
                 false, channels);
         }
     }
-    SUBCASE("an imposed velocity on a periodic canvas (the plain seep runs that step)")
+    SUBCASE("a frame's velocity field, deposits onto water still on the surface")
+    {
+        // A swirl around the disc's centre, fast enough near its rim for the lattice's
+        // speed limit; strokes on consecutive steps, so that the deposit mixes into
+        // surface water that has not seeped yet and the seep imposes on sites that
+        // were wet before.
+        auto swirling = [](float cx, float cy, float radius, float water) {
+            sim::Stamp s = disc_stamp(72, 52, cx, cy, radius, water);
+            std::array<sim::Plane, 2> v{sim::Plane(72, 52), sim::Plane(72, 52)};
+            for (int y = 0; y < 52; ++y)
+                for (int x = 0; x < 72; ++x) {
+                    v[0].at(x, y) = -(y - cy) * 0.08f;
+                    v[1].at(x, y) = (x - cx) * 0.08f;
+                }
+            s.velocity = std::move(v);
+            return s;
+        };
+        check_scene(defaults, 72, 52, 70, [&](sim::Simulation& s, int step) {
+            if (step <= 2 || step == 25)
+                s.deposit(swirling(30.f + 4.f * step / 25.f, 26, 12, 6.f));
+        });
+    }
+    SUBCASE("an imposed velocity on a periodic canvas")
     {
         sim::InkParams p = defaults;
         p.initial_velocity[0] = 0.3f;

@@ -51,11 +51,16 @@ struct TileRow {
 void blocking(State& st, const InkParams& p, Tile tile);
 /// = sim::collide.
 void collide(State& st, const InkParams& p, Tile tile);
-/// = sim::seep when no velocity is imposed this step (else the plain seep runs),
+/// = sim::deposit (thesis 4.3.1: the stamp's water through the paper's receptivity),
+/// branch-free over a row; rows the stamp leaves dry are skipped.
+void deposit(State& st, const InkParams& p, const Stamp& stamp, Tile tile, TileBooks& books);
+/// = sim::seep, the imposed velocity too (`impose`: the frame's `velocity` field, or
+/// InkParams::initial_velocity without one, on the sites the deposit wetted),
 /// except that rho_prev is left alone: the fast path's macroscopic update writes the
 /// new rho into rho_prev's plane and then swaps the two (Simulation::stream_in_place),
 /// so that rho_prev holds the rho the flow phases started from without a copy.
-void seep(State& st, const InkParams& p, Tile tile, TileBooks& books);
+void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity, bool impose, Tile tile,
+          TileBooks& books);
 /// = sim::macroscopic on the distributions f[i] (the streamed lattice wherever it is:
 /// streamed_lattice()), the new rho written to `rho_new`, not to st.rho, which
 /// blocking and collision still read on rows not yet updated. The books: the tile's

@@ -1,16 +1,65 @@
 #include "sim/fast/kernels.h"
+#include "sim/fast/lattice_terms.h"
 #include "sim/math.h"
 
 #include <algorithm>
+#include <cmath>
+#include <utility>
 
 namespace inkplay::sim::fast {
 
+namespace {
+
+constexpr int kBlock = 256;  // sites per pass: phi stays in L1 between the passes
+
+/// Eq. 7-8's water for the distributions of n sites from x0 of row y: each f_i gains
+/// w_i phi (at rest: momentum unchanged). With `impose` (thesis 4.3.1, = sim::seep's
+/// imposition, as selects), a site the deposit wetted that holds water after seeping
+/// is set instead to the equilibrium of that rho at the frame's velocity,
+/// `velocity(j)` (scaled units); clamp_speed and smoothstep as in fast::collide (x 1
+/// changes no bit). One pass over the nine planes for both.
+template <bool impose, typename Velocity, int... I>
+[[gnu::always_inline]] inline void seep_lattice(State& st, const InkParams& p, int y, int x0, int n, const float* phi,
+                                                Velocity&& velocity, std::integer_sequence<int, I...>)
+{
+    const float* rho = st.rho.row(y) + x0;
+    const std::uint8_t* deposited = st.deposited.row(y) + x0;
+    float* const f[d2q9::q] = {(st.f[I].row(y) + x0)...};
+    const float speed_scale = p.speed_scale, alpha = p.alpha, rho0 = p.rho0, limit = kMaxLatticeSpeed;
+#pragma GCC ivdep
+    for (int j = 0; j < n; ++j) {
+        const bool seeps = phi[j] > 0.f;
+        const float seeped[d2q9::q] = {select(seeps, f[I][j] + d2q9::w[I] * phi[j], f[I][j])...};
+        if constexpr (!impose) {
+            ((f[I][j] = seeped[I]), ...);
+        } else {
+            const float r = select(seeps, rho[j] + phi[j], rho[j]);  // the rho after seeping
+            const bool on = (deposited[j] != 0) & (r > 0.f);
+            float ux, uy;
+            velocity(j, ux, uy);
+            ux /= speed_scale;
+            uy /= speed_scale;
+            const float speed2 = ux * ux + uy * uy;
+            const float k = speed2 > limit * limit ? limit / std::sqrt(speed2) : 1.f;
+            ux *= k;
+            uy *= k;
+            const float t = clampf((r - 0.f) / (alpha - 0.f), 0.f, 1.f);
+            const float step = r < 0.f ? 0.f : 1.f;
+            const float psi = alpha <= 0.f ? step : t * t * (3.f - 2.f * t);
+            const float rho0_psi = rho0 * psi;
+            ((f[I][j] = select(on, equilibrium<I>(r, rho0_psi, ux, uy), seeped[I])), ...);
+        }
+    }
+}
+
+}  // namespace
+
 INKPLAY_VECTOR_CLONES
-void seep(State& st, const InkParams& p, Tile tile, TileBooks& books)
+void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity, bool impose, Tile tile,
+          TileBooks& books)
 {
     const int nc = st.channels.count();
     const float pi = p.pi;
-    constexpr int kBlock = 256;  // sites per pass: phi stays in L1 between the passes
     float phi[kBlock];
     for (int y = tile.y0; y < tile.y1; ++y) {
         float* s = st.s.row(y);
@@ -37,14 +86,29 @@ void seep(State& st, const InkParams& p, Tile tile, TileBooks& books)
                     pf[j] = select(phi[j] > 0.f, mixed, pf[j]);
                 }
             }
-            for (int i = 0; i < d2q9::q && seeping; ++i) {  // at rest: momentum unchanged
-                float* f = st.f[i].row(y) + b0;
-                const float w = d2q9::w[i];
-#pragma GCC ivdep
-                for (int j = 0; j < n; ++j)
-                    f[j] = select(phi[j] > 0.f, f[j] + w * phi[j], f[j]);
+            int any_deposited = 0;
+            for (int j = 0; j < n; ++j)
+                any_deposited |= deposited[b0 + j];
+            // The velocity after seeping, so that the water that just arrived carries it.
+            const auto lattice = std::make_integer_sequence<int, d2q9::q>();
+            if (impose && any_deposited) {
+                if (velocity) {
+                    const float* vx = (*velocity)[0].row(y) + b0;
+                    const float* vy = (*velocity)[1].row(y) + b0;
+                    seep_lattice<true>(st, p, y, b0, n, phi, [&](int j, float& ux, float& uy) __attribute__((always_inline)) {
+                        ux = vx[j];
+                        uy = vy[j];
+                    }, lattice);
+                } else {
+                    const float vx = p.initial_velocity[0], vy = p.initial_velocity[1];
+                    seep_lattice<true>(st, p, y, b0, n, phi, [&](int, float& ux, float& uy) __attribute__((always_inline)) {
+                        ux = vx;
+                        uy = vy;
+                    }, lattice);
+                }
+            } else if (seeping) {
+                seep_lattice<false>(st, p, y, b0, n, phi, [](int, float&, float&) {}, lattice);
             }
-            int wet_surface = 0;
 #pragma GCC ivdep
             for (int j = 0; j < n && seeping; ++j) {
                 const int x = b0 + j;
@@ -52,10 +116,11 @@ void seep(State& st, const InkParams& p, Tile tile, TileBooks& books)
                 s[x] = select(seeps, s[x] - phi[j], s[x]);
                 rho[x] = select(seeps, rho[x] + phi[j], rho[x]);
             }
+            int wet_surface = 0;
 #pragma GCC ivdep
             for (int j = 0; j < n; ++j) {
                 const int x = b0 + j;
-                deposited[x] = 0;  // no velocity to impose this step (the plain seep does that)
+                deposited[x] = 0;
                 wet_surface |= s[x] != 0.f;
             }
             water |= wet_surface != 0;
