@@ -30,6 +30,14 @@ foreach(test_file ${E2E_TESTS})
     TIMEOUT 600)
 endforeach()
 
+# Every loop of src/sim/ marked `#pragma GCC ivdep` is vectorised (GCC's own report;
+# not under the sanitizers, whose instrumentation may keep a loop scalar).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT INKPLAY_SANITIZE)
+  add_test(NAME kernels.vectorised
+    COMMAND ${SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check-vectorised.py ${PROJECT_BINARY_DIR})
+  set_tests_properties(kernels.vectorised PROPERTIES TIMEOUT 600)
+endif()
+
 # The benchmark runs by hand (README "Performance"); here only its smoke test: every
 # case runs on small grids and the JSON is well formed.
 add_test(NAME bench.quick_json COMMAND ${SYSTEM_PYTHON} -c

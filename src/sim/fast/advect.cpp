@@ -124,10 +124,7 @@ template <typename Wet>
         w.weight[k] = weight;
         total += weight;
     };
-    corner(std::integral_constant<int, 0>{});
-    corner(std::integral_constant<int, 1>{});
-    corner(std::integral_constant<int, 2>{});
-    corner(std::integral_constant<int, 3>{});
+    unrolled<4>(corner);
     w.total = total;
     w.usable = (1 - near_dry) & (total > 0.f);
     return w;
@@ -201,24 +198,27 @@ template <typename Corner>
 #pragma GCC ivdep
     for (int j = 0; j < n; ++j) {
         float total = 0.f;
-        bool near_dry = false;
-        for (int k = 0; k < 4; ++k) {
+        int near_dry = 0;
+        // (bitwise & and |, not && and ||, and k a constant: unrolled())
+        auto corner = [&](auto k_) __attribute__((always_inline)) {
+            constexpr int k = decltype(k_)::value;
             const int gx = t.cx0[j] + (k & 1), gy = t.cy0[j] + (k >> 1);
-            const bool inside = gx >= 0 && gy >= 0 && gx < width && gy < height;
+            const int inside = (gx >= 0) & (gy >= 0) & (gx < width) & (gy < height);
             const int sx = std::min(std::max(gx, 0), width - 1), sy = std::min(std::max(gy, 0), height - 1);
             const std::int32_t at = sy * stride + sx;
             const float corner_rho = rho_base[at];  // (at is clamped: always a real site)
-            const bool wet = inside && corner_rho > 0.f;
+            const int wet = inside & (corner_rho > 0.f);
             const float wx = (k & 1) ? t.tx[j] : 1.f - t.tx[j];
             const float wy = (k >> 1) ? t.ty[j] : 1.f - t.ty[j];
-            const float w = select(wet, wx * wy, 0.f);
-            near_dry |= !wet && std::fabs(t.bx[j] - float(gx)) < 0.5f && std::fabs(t.by[j] - float(gy)) < 0.5f;
+            const float w = select(wet != 0, wx * wy, 0.f);
+            near_dry |= (1 - wet) & (std::fabs(t.bx[j] - float(gx)) < 0.5f) & (std::fabs(t.by[j] - float(gy)) < 0.5f);
             t.offset[k][j] = at;
             t.weight[k][j] = w;
             total += w;
-        }
+        };
+        unrolled<4>(corner);
         t.total[j] = total;
-        t.usable[j] = !near_dry && total > 0.f;
+        t.usable[j] = (1 - near_dry) & (total > 0.f);
     }
 }
 

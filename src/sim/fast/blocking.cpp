@@ -12,8 +12,9 @@ namespace {
 /// f(i) for the neighbours i = 1 .. 8, each i a compile-time constant.
 template <typename F> [[gnu::always_inline]] inline void each_neighbour(F&& f)
 {
-    [&]<int... I>(std::integer_sequence<int, I...>) __attribute__((always_inline)) { (f(std::integral_constant<int, I + 1>{}), ...); }(
-        std::make_integer_sequence<int, d2q9::q - 1>{});
+    unrolled<d2q9::q - 1>([&](auto k) __attribute__((always_inline)) {
+        f(std::integral_constant<int, decltype(k)::value + 1>{});
+    });
 }
 
 /// sim::blocking for the sites x0 <= x < x1 of an interior row (its eight neighbours

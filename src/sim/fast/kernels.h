@@ -31,14 +31,18 @@ namespace inkplay::sim::fast {
 /// kernels.
 inline constexpr int kDefaultConstituents = Channels{}.count();
 
-/// f(c) for each constituent c < NC, c a compile-time constant (an unrolled loop the
-/// vectoriser sees as straight-line code).
-template <int NC, typename F> [[gnu::always_inline]] inline void each_constituent(F&& f)
+/// f(k) for k = 0 .. N-1, each k a compile-time constant (std::integral_constant):
+/// an unrolled loop that the vectoriser sees as straight-line code (a loop inside
+/// the loop it vectorises, or a branch, would keep that loop scalar).
+template <int N, typename F> [[gnu::always_inline]] inline void unrolled(F&& f)
 {
-    [&]<int... C>(std::integer_sequence<int, C...>) __attribute__((always_inline)) {
-        (f(std::integral_constant<int, C>{}), ...);
-    }(std::make_integer_sequence<int, NC>{});
+    [&]<int... K>(std::integer_sequence<int, K...>) __attribute__((always_inline)) {
+        (f(std::integral_constant<int, K>{}), ...);
+    }(std::make_integer_sequence<int, N>{});
 }
+
+/// f(c) for each constituent c < NC, c a compile-time constant.
+template <int NC, typename F> [[gnu::always_inline]] inline void each_constituent(F&& f) { unrolled<NC>(f); }
 
 /// The active tiles of one tile row, left to right.
 struct TileRow {

@@ -109,12 +109,14 @@ void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity, b
             } else if (seeping) {
                 seep_lattice<false>(st, p, y, b0, n, phi, [](int, float&, float&) {}, lattice);
             }
+            if (seeping) {  // (a loop condition of its own would keep the loop scalar)
 #pragma GCC ivdep
-            for (int j = 0; j < n && seeping; ++j) {
-                const int x = b0 + j;
-                const bool seeps = phi[j] > 0.f;
-                s[x] = select(seeps, s[x] - phi[j], s[x]);
-                rho[x] = select(seeps, rho[x] + phi[j], rho[x]);
+                for (int j = 0; j < n; ++j) {
+                    const int x = b0 + j;
+                    const bool seeps = phi[j] > 0.f;
+                    s[x] = select(seeps, s[x] - phi[j], s[x]);
+                    rho[x] = select(seeps, rho[x] + phi[j], rho[x]);
+                }
             }
             int wet_surface = 0;
 #pragma GCC ivdep
