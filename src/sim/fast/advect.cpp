@@ -79,10 +79,7 @@ struct SiteTrace {
     s.bx = float(x) - back * ux;
     s.by = float(y) - back * uy;
     const float speed = std::sqrt(ux * ux + uy * uy);
-    // smoothstep(0, varsigma, speed); varsigma <= 0 is a step
-    const float t = clampf((speed - 0.f) / (varsigma - 0.f), 0.f, 1.f);
-    const float ramp = select(varsigma <= 0.f, select(speed < 0.f, 0.f, 1.f), t * t * (3.f - 2.f * t));
-    s.hinder = lerpf(1.f, gamma, ramp);
+    s.hinder = lerpf(1.f, gamma, smoothstep_from_zero(varsigma, speed));
     s.cx0 = (int)std::floor(s.bx);
     s.cy0 = (int)std::floor(s.by);
     s.tx = s.bx - float(s.cx0);

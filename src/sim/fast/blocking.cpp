@@ -26,7 +26,6 @@ template <typename F> [[gnu::always_inline]] inline void each_neighbour(F&& f)
     const float sqrt2 = 1.41421356f;
     const float q0 = p.q[0], q1 = p.q[1], q2 = p.q[2], theta = p.theta, pinning_kappa = p.pinning_kappa;
     const float k0 = p.k[0], k1 = p.k[1], k2 = p.k[2], k3 = p.k[3], k4 = p.k[4];
-    const bool glue_step = theta <= 0.f;  // smoothstep(0, theta, g) with an empty range
     const float* rho_above = st.rho.row(y - 1);
     const float* rho = st.rho.row(y);
     const float* rho_below = st.rho.row(y + 1);
@@ -65,9 +64,7 @@ template <typename F> [[gnu::always_inline]] inline void each_neighbour(F&& f)
             const bool wet = at(i, rho_above, rho, rho_below) > 0.f;
             arriving_glue = select(wet, std::max(arriving_glue, at(i, glue_above, g, glue_below)), arriving_glue);
         });
-        const float t = clampf((arriving_glue - 0.f) / (theta - 0.f), 0.f, 1.f);
-        const float ramp = select(glue_step, select(arriving_glue < 0.f, 0.f, 1.f), t * t * (3.f - 2.f * t));
-        const float sigma = q0 + q1 * h[x] + q2 * lerpf(G[x], P[x], ramp);
+        const float sigma = q0 + q1 * h[x] + q2 * lerpf(G[x], P[x], smoothstep_from_zero(theta, arriving_glue));
         int below = 1;
         each_neighbour([&](auto i) __attribute__((always_inline)) {
             const float limit = i <= 4 ? sigma : sqrt2 * sigma;

@@ -25,15 +25,8 @@ template <int... I>
         float mx, my;
         momentum(fi, mx, my, std::integer_sequence<int, I...>());
         float ux = mx / rho0, uy = my / rho0;
-        // clamp_speed, as a select: multiplying by exactly 1 changes no bit.
-        const float speed2 = ux * ux + uy * uy;
-        const float k = speed2 > limit * limit ? limit / std::sqrt(speed2) : 1.f;
-        ux *= k;
-        uy *= k;
-        // smoothstep(0, alpha, rho) for alpha > 0; alpha <= 0 is a step.
-        const float t = clampf((rho - 0.f) / (alpha - 0.f), 0.f, 1.f);
-        const float step = rho < 0.f ? 0.f : 1.f;
-        const float psi = alpha <= 0.f ? step : t * t * (3.f - 2.f * t);
+        clamp_speed_branch_free(ux, uy, limit);
+        const float psi = smoothstep_from_zero(alpha, rho);
         const float rho0_psi = rho0 * psi;
         const float omega = lerpf(omega_dry, omega_wet, psi);
         const bool wet = rho > 0.f;

@@ -19,16 +19,17 @@ void deposit(State& st, const InkParams& p, const Stamp& stamp, Tile tile, TileB
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
             const int n = std::min(kBlock, tile.x1 - b0);
             int wet = 0;
+            for (int j = 0; j < n; ++j)
+                wet |= water[b0 + j] > 0.f;
+            if (!wet)  // (most of a frame outside the stroke: only its water is read)
+                continue;
 #pragma GCC ivdep
             for (int j = 0; j < n; ++j) {
                 const int x = b0 + j;
                 // Thesis 4.3.1: paper receptivity; wet paper takes up only base_mask.
                 const float mask = std::max(1.f - rho[x] / lambda, base_mask);
                 added[j] = water[x] * mask;
-                wet |= water[x] > 0.f;
             }
-            if (!wet)  // (most of a frame outside the stroke)
-                continue;
             for (int c = 0; c < nc; ++c) {  // ps holds concentrations: mixed by the amounts of water
                 float* ps = st.ps[c].row(y) + b0;
                 const float* conc = stamp.conc[c].row(y) + b0;

@@ -16,8 +16,7 @@ namespace {
     const float loss = std::max(before - r, 0.f);
     float F = before > 0.f ? loss / before : 0.f;
     const float mu_star = clampf(mu + xi * glue, 0.f, 1.f);
-    const float t = clampf((r - 0.f) / (mu_star - 0.f), 0.f, 1.f);
-    const float shallow = mu_star <= 0.f ? (r < 0.f ? 0.f : 1.f) : t * t * (3.f - 2.f * t);
+    const float shallow = smoothstep_from_zero(mu_star, r);
     F = std::max(F * (1.f - shallow), eta);
     F = r > 0.f ? F : 1.f;
     active = (before > 0.f) | (r > 0.f);

@@ -6,11 +6,13 @@
 /// Same bits as the plain path, which stays as the reference: Simulation runs either
 /// (set_reference_path), and tests/unit/sim_fast_path_test.cpp compares every plane.
 
+#include "sim/math.h"
 #include "sim/phases.h"
 #include "sim/vector_clones.h"
 
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -24,6 +26,24 @@ namespace inkplay::sim::fast {
 {
     const std::uint32_t m = 0u - std::uint32_t(c);
     return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & m) | (std::bit_cast<std::uint32_t>(b) & ~m));
+}
+
+/// smoothstep(0, edge, x) (sim/math.h) branch-free: both sides computed, an empty
+/// range (edge <= 0) a step at 0. The same bits.
+[[gnu::always_inline]] inline float smoothstep_from_zero(float edge, float x)
+{
+    const float t = clampf((x - 0.f) / (edge - 0.f), 0.f, 1.f);
+    return select(edge <= 0.f, select(x < 0.f, 0.f, 1.f), t * t * (3.f - 2.f * t));
+}
+
+/// clamp_speed (phases.h) branch-free: the scale is computed everywhere and is
+/// exactly 1 where the speed is within the limit, which changes no bit.
+[[gnu::always_inline]] inline void clamp_speed_branch_free(float& ux, float& uy, float limit)
+{
+    const float speed2 = ux * ux + uy * uy;
+    const float k = speed2 > limit * limit ? limit / std::sqrt(speed2) : 1.f;
+    ux *= k;
+    uy *= k;
 }
 
 /// The constituents of the default ink (three pigments, glue, alpha): the count the
@@ -56,7 +76,7 @@ void blocking(State& st, const InkParams& p, Tile tile);
 /// = sim::collide.
 void collide(State& st, const InkParams& p, Tile tile);
 /// = sim::deposit (thesis 4.3.1: the stamp's water through the paper's receptivity),
-/// branch-free over a row; rows the stamp leaves dry are skipped.
+/// branch-free; the blocks of a row that the stamp leaves dry cost a scan of its water.
 void deposit(State& st, const InkParams& p, const Stamp& stamp, Tile tile, TileBooks& books);
 /// = sim::seep, the imposed velocity too (`impose`: the frame's `velocity` field, or
 /// InkParams::initial_velocity without one, on the sites the deposit wetted),

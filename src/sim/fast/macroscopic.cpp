@@ -53,11 +53,7 @@ template <int... I>
         const bool stopped = evaporates && after == 0.f;
         ux = select(stopped, 0.f, ux);
         uy = select(stopped, 0.f, uy);
-        // clamp_speed, as a select (x 1 changes no bit)
-        const float speed2 = ux * ux + uy * uy;
-        const float k = speed2 > limit * limit ? limit / std::sqrt(speed2) : 1.f;
-        ux *= k;
-        uy *= k;
+        clamp_speed_branch_free(ux, uy, limit);
         rho_out[x0 + j] = rho;
         ux_out[x0 + j] = speed_scale * ux;
         uy_out[x0 + j] = speed_scale * uy;

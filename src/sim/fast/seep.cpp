@@ -16,8 +16,7 @@ constexpr int kBlock = 256;  // sites per pass: phi stays in L1 between the pass
 /// w_i phi (at rest: momentum unchanged). With `impose` (thesis 4.3.1, = sim::seep's
 /// imposition, as selects), a site the deposit wetted that holds water after seeping
 /// is set instead to the equilibrium of that rho at the frame's velocity,
-/// `velocity(j)` (scaled units); clamp_speed and smoothstep as in fast::collide (x 1
-/// changes no bit). One pass over the nine planes for both.
+/// `velocity(j)` (scaled units). One pass over the nine planes for both.
 template <bool impose, typename Velocity, int... I>
 [[gnu::always_inline]] inline void seep_lattice(State& st, const InkParams& p, int y, int x0, int n, const float* phi,
                                                 Velocity&& velocity, std::integer_sequence<int, I...>)
@@ -39,14 +38,8 @@ template <bool impose, typename Velocity, int... I>
             velocity(j, ux, uy);
             ux /= speed_scale;
             uy /= speed_scale;
-            const float speed2 = ux * ux + uy * uy;
-            const float k = speed2 > limit * limit ? limit / std::sqrt(speed2) : 1.f;
-            ux *= k;
-            uy *= k;
-            const float t = clampf((r - 0.f) / (alpha - 0.f), 0.f, 1.f);
-            const float step = r < 0.f ? 0.f : 1.f;
-            const float psi = alpha <= 0.f ? step : t * t * (3.f - 2.f * t);
-            const float rho0_psi = rho0 * psi;
+            clamp_speed_branch_free(ux, uy, limit);
+            const float rho0_psi = rho0 * smoothstep_from_zero(alpha, r);
             ((f[I][j] = select(on, equilibrium<I>(r, rho0_psi, ux, uy), seeped[I])), ...);
         }
     }
