@@ -59,11 +59,14 @@ sim::InkParams bench_params()
 
 /// Water everywhere `inside(x, y)` says, on textured paper, flowing.
 bool g_reference = false;  // --reference: the plain phases instead of the fast kernels
+int g_tile_height = 0;     // --tile-height: the full and stroke10 cases' tiles (0: the scheduler's)
 
 sim::Simulation wet_simulation(int w, int h, const std::function<bool(int, int)>& inside)
 {
     sim::Simulation sim(w, h, bench_params());
     sim.set_reference_path(g_reference);
+    if (g_tile_height > 0)
+        sim.set_tiling(sim::Simulation::kTileWidth, g_tile_height);
     sim.set_paper(sim::generate_alum(w, h, 2, 0.3f), sim::generate_alum(w, h, 1, 0.02f),
                   sim::generate_pinning(w, h, 1, 0.35f, 6.f));
     sim::Stamp stamp(w, h);
@@ -94,11 +97,19 @@ Result make(const std::string& name, int w, int h, int threads, double step_seco
     return r;
 }
 
+/// The note of a case run with other tiles than the scheduler's.
+Result tiled(Result r)
+{
+    if (g_tile_height > 0)
+        r.note += OIIO::Strutil::fmt::format("  (tiles {}x{})", sim::Simulation::kTileWidth, g_tile_height);
+    return r;
+}
+
 Result full_case(int w, int h, int threads, bool quick)
 {
     sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
     const double t = time_per_step([&] { sim.step(); }, quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
-    return make("full", w, h, threads, t, sim::bytes_per_site_step({}, !g_reference));
+    return tiled(make("full", w, h, threads, t, sim::bytes_per_site_step({}, !g_reference, g_tile_height)));
 }
 
 Result stroke_case(int w, int h, int threads, bool quick)
@@ -110,9 +121,9 @@ Result stroke_case(int w, int h, int threads, bool quick)
         return dx * dx + dy * dy <= 1.0;
     });
     const double t = time_per_step([&] { sim.step(); }, quick ? 3 : 5, quick ? 2 : 6);
-    Result r = make("stroke10", w, h, threads, t, sim::bytes_per_site_step({}, !g_reference));
+    Result r = make("stroke10", w, h, threads, t, sim::bytes_per_site_step({}, !g_reference, g_tile_height));
     r.note = OIIO::Strutil::fmt::format("  ({:.1f} % wet)", 100.0 * a * b * M_PI / (double(w) * h));
-    return r;
+    return tiled(r);
 }
 
 Result lbm_case(int w, int h, int threads, bool quick)
@@ -249,6 +260,7 @@ std::vector<Result> run_cases(int threads, const Options& options, const std::st
 {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     g_reference = options.reference;
+    g_tile_height = options.tile_height;
     const bool quick = options.quick;
     auto wanted = [&](const char* name) { return options.only.empty() || options.only == name; };
     std::vector<Result> results;

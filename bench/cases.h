@@ -20,6 +20,7 @@ struct Options {
     bool quick = false;      ///< small grids, few repetitions
     bool reference = false;  ///< the plain phases instead of the fast kernels (no e2e cases)
     std::string only;        ///< one case, or all when empty
+    int tile_height = 0;     ///< the full and stroke10 cases' tile height (0: the scheduler's)
 };
 
 /// The cases at `threads` threads; `inkplay` is the CLI for the end-to-end cases.

@@ -8,11 +8,15 @@
 ///   inkplay-bench --quick    small grids, few repetitions (a smoke test)
 ///   inkplay-bench --reference   the plain phases, to see what the fast kernels gain
 ///   inkplay-bench --only CASE   one case (full, stroke10, lbm, e2e)
+///   inkplay-bench --tile-height N   the full and stroke10 cases on tiles N rows high
+///                                   (the traffic counted for them), to see what
+///                                   the tile rows' extra passes cost
 
 #include "cases.h"
 #include "stream_triad.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -32,8 +36,11 @@ int main(int argc, char** argv)
             options.reference = true;
         else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
             options.only = argv[++i];
+        else if (!std::strcmp(argv[i], "--tile-height") && i + 1 < argc && std::atoi(argv[i + 1]) > 0)
+            options.tile_height = std::atoi(argv[++i]);
         else {
-            std::fprintf(stderr, "usage: inkplay-bench [--json] [--quick] [--reference] [--only CASE]\n");
+            std::fprintf(stderr,
+                         "usage: inkplay-bench [--json] [--quick] [--reference] [--only CASE] [--tile-height N]\n");
             return 64;
         }
     }

@@ -52,7 +52,8 @@ def main():
         if not loops:
             continue
         report = compile_with(entry, "-fopt-info-vec-optimized")
-        vectorised = {int(m.group(1)) for m in re.finditer(re.escape(path) + r":(\d+):\d+: optimized: loop vectorized", report)}
+        done = re.finditer(re.escape(path) + r":(\d+):\d+: optimized: loop vectorized", report)
+        vectorised = {int(m.group(1)) for m in done}
         checked += len(loops)
         missing = [n for n in loops if n not in vectorised]
         if missing:

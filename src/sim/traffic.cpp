@@ -54,10 +54,10 @@ std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused, int tile_height)
     };
 }
 
-double bytes_per_site_step(Channels ch, bool fused)
+double bytes_per_site_step(Channels ch, bool fused, int tile_height)
 {
     double total = 0;
-    for (const auto& p : step_traffic(ch, fused, Simulation::kTileHeight))
+    for (const auto& p : step_traffic(ch, fused, tile_height > 0 ? tile_height : Simulation::kTileHeight))
         total += p.total();
     return total;
 }

@@ -24,7 +24,7 @@ struct PhaseTraffic {
 /// the last row of each tile, `tile_height` rows, gets its macroscopic update in a
 /// pass of its own), else the plain path's seven, one per phase.
 std::vector<PhaseTraffic> step_traffic(Channels channels = {}, bool fused = true, int tile_height = 8);
-/// Their sum: bytes per site per step.
-double bytes_per_site_step(Channels channels = {}, bool fused = true);
+/// Their sum: bytes per site per step (with the scheduler's tiles, or `tile_height` rows).
+double bytes_per_site_step(Channels channels = {}, bool fused = true, int tile_height = 0);
 
 }  // namespace inkplay::sim

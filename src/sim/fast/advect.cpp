@@ -208,7 +208,8 @@ template <typename Corner>
             const float wx = (k & 1) ? t.tx[j] : 1.f - t.tx[j];
             const float wy = (k >> 1) ? t.ty[j] : 1.f - t.ty[j];
             const float w = select(wet != 0, wx * wy, 0.f);
-            near_dry |= (1 - wet) & (std::fabs(t.bx[j] - float(gx)) < 0.5f) & (std::fabs(t.by[j] - float(gy)) < 0.5f);
+            const int near = (std::fabs(t.bx[j] - float(gx)) < 0.5f) & (std::fabs(t.by[j] - float(gy)) < 0.5f);
+            near_dry |= (1 - wet) & near;
             t.offset[k][j] = at;
             t.weight[k][j] = w;
             total += w;

@@ -64,7 +64,8 @@ template <typename F> [[gnu::always_inline]] inline void each_neighbour(F&& f)
             const bool wet = at(i, rho_above, rho, rho_below) > 0.f;
             arriving_glue = select(wet, std::max(arriving_glue, at(i, glue_above, g, glue_below)), arriving_glue);
         });
-        const float sigma = q0 + q1 * h[x] + q2 * lerpf(G[x], P[x], smoothstep_from_zero(theta, arriving_glue));
+        const float ramp = smoothstep_from_zero(theta, arriving_glue);
+        const float sigma = q0 + q1 * h[x] + q2 * lerpf(G[x], P[x], ramp);
         int below = 1;
         each_neighbour([&](auto i) __attribute__((always_inline)) {
             const float limit = i <= 4 ? sigma : sqrt2 * sigma;

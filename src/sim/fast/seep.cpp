@@ -3,7 +3,6 @@
 #include "sim/math.h"
 
 #include <algorithm>
-#include <cmath>
 #include <utility>
 
 namespace inkplay::sim::fast {
@@ -85,19 +84,21 @@ void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity, b
             // The velocity after seeping, so that the water that just arrived carries it.
             const auto lattice = std::make_integer_sequence<int, d2q9::q>();
             if (impose && any_deposited) {
-                if (velocity) {
+                if (velocity) {  // the frame's field
                     const float* vx = (*velocity)[0].row(y) + b0;
                     const float* vy = (*velocity)[1].row(y) + b0;
-                    seep_lattice<true>(st, p, y, b0, n, phi, [&](int j, float& ux, float& uy) __attribute__((always_inline)) {
+                    auto field = [&](int j, float& ux, float& uy) __attribute__((always_inline)) {
                         ux = vx[j];
                         uy = vy[j];
-                    }, lattice);
-                } else {
+                    };
+                    seep_lattice<true>(st, p, y, b0, n, phi, field, lattice);
+                } else {  // initialVelocity
                     const float vx = p.initial_velocity[0], vy = p.initial_velocity[1];
-                    seep_lattice<true>(st, p, y, b0, n, phi, [&](int, float& ux, float& uy) __attribute__((always_inline)) {
+                    auto uniform = [&](int, float& ux, float& uy) __attribute__((always_inline)) {
                         ux = vx;
                         uy = vy;
-                    }, lattice);
+                    };
+                    seep_lattice<true>(st, p, y, b0, n, phi, uniform, lattice);
                 }
             } else if (seeping) {
                 seep_lattice<false>(st, p, y, b0, n, phi, [](int, float&, float&) {}, lattice);
