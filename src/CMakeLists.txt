@@ -43,12 +43,16 @@ target_link_libraries(inkplay_io PUBLIC inkplay_sim OpenImageIO::OpenImageIO)
 add_library(inkplay_motion STATIC motion/convention.cpp motion/vectors.cpp)
 target_link_libraries(inkplay_motion PUBLIC inkplay_config inkplay_sim)
 
+# art/: art direction: parameter maps, Cryptomatte mattes, per-object values.
+add_library(inkplay_art STATIC art/cryptomatte.cpp art/direction.cpp)
+target_link_libraries(inkplay_art PUBLIC inkplay_config inkplay_image OpenImageIO::OpenImageIO_Util)
+
 # app/: the frame loop.
 add_library(inkplay_app STATIC
   app/ink_params.cpp app/shot.cpp app/reporter.cpp app/frame_source.cpp app/frame_read_ahead.cpp app/frame_sink.cpp
   app/paper_setup.cpp app/shot_checkpoint.cpp app/frame_writer_thread.cpp app/interrupt.cpp app/keyboard.cpp app/thumbnail.cpp app/memory_estimate.cpp app/frame_loop.cpp
   app/cpu_affinity.cpp)
-target_link_libraries(inkplay_app PUBLIC inkplay_config inkplay_color inkplay_io inkplay_motion)
+target_link_libraries(inkplay_app PUBLIC inkplay_config inkplay_color inkplay_io inkplay_motion inkplay_art)
 target_compile_definitions(inkplay_app PUBLIC INKPLAY_VERSION="${PROJECT_VERSION}")
 
 # cli/: the inkplay executable, at the top of the build tree beside ocio/.

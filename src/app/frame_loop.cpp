@@ -136,6 +136,10 @@ void report_start(const Job& job, const ShotPlan& plan, const FrameSource& sourc
                                                                : ""));
     for (const std::string& line : input.vectors)
         reporter.info(line);
+    for (const std::string& line : input.direction)
+        reporter.info(line);
+    for (const std::string& line : input.warnings)
+        reporter.warning(line);
     if (follow)
         reporter.info(format("temporal follow: the paper moves with the {}, covered ink relaxes to the frame's colour "
                              "by {:g} a frame",
@@ -275,6 +279,8 @@ public:
     {
         if (m_source.reads_motion() && start < m_plan.schedule.size())
             recall_vectors_before(m_plan.schedule[start]);
+        if (m_source.directs() && start < m_plan.schedule.size())
+            recall_direction(m_plan.schedule[start]);
         for (size_t index = start; index < m_plan.schedule.size(); ++index) {
             const io::ScheduledFrame& frame = m_plan.schedule[index];
             const int first_step = index == start ? m_shot.position().steps_done : 0;  // resumed inside it
@@ -328,6 +334,26 @@ private:
     }
 
     bool resumed() const { return m_job.resume || !m_job.resume_from.empty(); }
+
+    /// A resumed shot with art direction runs its next steps with the directed values
+    /// of the last frame deposited before them (inside a frame: that frame's), as the
+    /// uninterrupted run did: read again from that frame.
+    void recall_direction(const io::ScheduledFrame& frame)
+    {
+        if (!resumed() || (m_shot.position().steps_done == 0 && frame.input))
+            return;  // (the frame's own deposit directs its steps)
+        const int last = m_shot.position().steps_done > 0 ? frame.number : frame.number - 1;
+        std::optional<std::string> file;
+        if (!m_plan.input.numbered) {
+            file = m_plan.first->input;
+        } else if (auto it = m_plan.input.present.upper_bound(last); it != m_plan.input.present.begin()) {
+            file = m_plan.input.file_for(*std::prev(it));
+            m_shot.direct(m_source.read(*file, *std::prev(it), m_shot.width(), m_shot.height()));
+            return;
+        }
+        if (file && last >= 0)
+            m_shot.direct(m_source.read(*file, last, m_shot.width(), m_shot.height()));
+    }
 
     /// Temporal follow: the paper and its ink carried from the frame before (with both
     /// frames' vectors; when the frame before had no input, with this frame's alone),

@@ -68,10 +68,10 @@ FrameSink::Captured FrameSink::capture(const sim::State& state, const sim::InkPa
     frame.image = sim::render(state, params);
     size_t planes = 0;
     for (const auto& name : m_aovs)
-        planes += sim::aov(state, name).planes.size();
+        planes += sim::aov(state, name, &params).planes.size();
     frame.copies.reserve(planes);  // no reallocation: the layers point into it
     for (const auto& name : m_aovs) {  // AOVs are data: never colour-converted
-        sim::Aov layer = sim::aov(state, name);
+        sim::Aov layer = sim::aov(state, name, &params);
         for (auto& plane : layer.planes) {
             frame.copies.push_back(*plane);
             plane = &frame.copies.back();

@@ -3,7 +3,11 @@
 #include "common/error.h"
 #include "motion/vectors.h"
 
+#include <OpenImageIO/strutil.h>
+
 namespace inkplay::app {
+
+using OIIO::Strutil::fmt::format;
 
 namespace {
 /// Colour values above 1 in the working space: brighter than the paper, which the
@@ -45,7 +49,8 @@ std::string FrameSource::Vectors::file_for(const std::string& input, int number)
 }
 
 FrameSource::FrameSource(const config::ParamSet& params, const color::ColorPipeline& colour)
-    : m_colour(colour), m_input_space(params.text("inputColorSpace")),
+    : m_colour(colour), m_params(params), m_direction(art::direction_of(params)),
+      m_input_space(params.text("inputColorSpace")),
       m_steps_per_frame(int(params.integer("stepsPerFrame"))), m_motion_margin(float(params.real("motionMargin")))
 {
     m_read.layer = params.text("inputLayer");
@@ -62,6 +67,86 @@ FrameSource::FrameSource(const config::ParamSet& params, const color::ColorPipel
     if (params.text("temporal") == "follow")
         m_motion = vectors("motion");
     m_velocity = vectors("velocity");
+    for (const art::ChannelRef& c : m_direction.channels())
+        if (!c.sequence.empty() && !m_direction_sequences.count(c.sequence))
+            m_direction_sequences.emplace(c.sequence, io::parse_input(c.sequence));
+}
+
+std::vector<std::string> FrameSource::direction_names(const std::string& file) const
+{
+    if (m_direction.empty())
+        return {};
+    std::lock_guard lock(m_channels_mutex);
+    if (!m_direction_channels) {
+        const io::FrameHeader header = io::read_header(file, m_read);
+        std::vector<std::string> names;
+        for (const art::ChannelRef& c : m_direction.channels())
+            if (c.sequence.empty())
+                names.push_back(art::find_channel(c.channel, header.channels, file));
+        std::vector<std::string> ranks;
+        if (m_direction.uses_cryptomatte()) {
+            const auto found = art::parse_cryptomattes(header.cryptomatte, file);
+            ranks = art::rank_channels(art::choose_cryptomatte(found, m_direction.cryptomatte, file), header.channels,
+                                       file);
+        }
+        m_direction_channels = std::move(names);
+        m_rank_channels = std::move(ranks);
+    }
+    std::vector<std::string> all = *m_direction_channels;
+    all.insert(all.end(), m_rank_channels->begin(), m_rank_channels->end());
+    return all;
+}
+
+void FrameSource::direct(const std::string& path, io::RawFrame& raw, size_t first, int number,
+                         sim::FramePixels& pixels) const
+{
+    if (m_direction.empty())
+        return;
+    art::FrameMattes frame;
+    size_t next = first;
+    for (const art::ChannelRef& c : m_direction.channels())
+        if (c.sequence.empty())
+            frame.channels[c] = std::move(raw.extra[next++]);
+    for (size_t i = next; i < raw.extra.size(); ++i)
+        frame.ranks.push_back(std::move(raw.extra[i]));
+    std::vector<art::CryptomatteHeader> found;
+    if (m_direction.uses_cryptomatte()) {
+        found = art::parse_cryptomattes(raw.cryptomatte, path);
+        frame.cryptomatte = &art::choose_cryptomatte(found, m_direction.cryptomatte, path);
+    }
+    // Channels of separate sequences: their frame of the same number.
+    std::map<std::string, std::vector<std::string>> wanted;
+    for (const art::ChannelRef& c : m_direction.channels())
+        if (!c.sequence.empty())
+            wanted[c.sequence].push_back(c.channel);
+    for (const auto& [pattern, channels] : wanted) {
+        const io::InputSpec& seq = m_direction_sequences.at(pattern);
+        const std::string file = seq.file_for(number);
+        io::ReadOptions options;
+        options.width = raw.width;
+        options.height = raw.height;
+        options.extra_only = true;
+        const io::FrameHeader header = io::read_header(file, options);
+        for (const std::string& c : channels)
+            options.extra_channels.push_back(art::find_channel(c, header.channels, file));
+        io::RawFrame read = io::read_frame(file, options);
+        for (size_t i = 0; i < channels.size(); ++i)
+            frame.channels[{pattern, channels[i]}] = std::move(read.extra[i]);
+    }
+    for (auto& [name, plane] : art::resolve(m_direction, m_params, frame, raw.width, raw.height)) {
+        if (name == "waterAmount")
+            pixels.water_amount = std::move(plane);
+        else if (name == "glueAmount")
+            pixels.glue_amount = std::move(plane);
+        else if (name == "lambda")
+            pixels.site.lambda = std::move(plane);
+        else if (name == "epsilonS")
+            pixels.site.epsilon_s = std::move(plane);
+        else if (name == "epsilonB")
+            pixels.site.epsilon_b = std::move(plane);
+        else
+            throw Error(ErrorKind::internal, "art direction resolved " + name + ", which the model does not take");
+    }
 }
 
 sim::FrameVectors FrameSource::read_vectors(const Vectors& v, const std::string& input, int number, int width,
@@ -111,6 +196,9 @@ sim::FramePixels FrameSource::read(const std::string& path, int number, int widt
             *first = options.extra_channels.size();
             options.extra_channels.insert(options.extra_channels.end(), names.begin(), names.end());
         }
+    const size_t direction_first = options.extra_channels.size();
+    for (const std::string& name : direction_names(path))
+        options.extra_channels.push_back(name);
     io::RawFrame raw = io::read_frame(path, options);
     // Pigments are mixed in the display-referred working space (thesis eq. 5-6).
     const std::string from = m_colour.input_space(m_input_space, path, raw.chromaticities).space;
@@ -130,6 +218,7 @@ sim::FramePixels FrameSource::read(const std::string& path, int number, int widt
                     p->at(x, y) /= float(m_steps_per_frame);
         pixels.velocity = std::array<sim::Plane, 2>{std::move(v.dx), std::move(v.dy)};
     }
+    direct(path, raw, direction_first, number, pixels);
     pixels.clipped = count_above_one(raw.rgb);
     pixels.rgb = std::move(raw.rgb);
     pixels.alpha = std::move(raw.alpha);
@@ -152,13 +241,23 @@ FrameSource::InputDescription FrameSource::describe_input(const std::string& pat
 {
     const io::FrameHeader header = io::read_header(path, m_read);
     const auto choice = m_colour.input_space(m_input_space, path, header.chromaticities);
-    InputDescription out{choice.space, choice.why, header.layer, {}};
+    InputDescription out{choice.space, choice.why, header.layer, {}, {}, {}};
     for (auto [v, what] : {std::pair{&m_motion, "motion"}, {&m_velocity, "velocity"}})
         if (*v) {
             std::lock_guard lock(m_channels_mutex);
             (*v)->names((*v)->file_for(path, number));
             out.vectors.push_back(std::string(what) + ": " + motion::describe((*v)->convention, *(*v)->channels));
         }
+    for (const std::string& line : m_direction.describe())
+        out.direction.push_back("art direction: " + line);
+    if (m_direction.uses_cryptomatte()) {
+        direction_names(path);  // (checks the Cryptomatte's metadata and layers)
+        const auto found = art::parse_cryptomattes(header.cryptomatte, path);
+        for (const std::string& name :
+             art::unmatched_objects(m_direction, art::choose_cryptomatte(found, m_direction.cryptomatte, path)))
+            out.warnings.push_back(format("{}: no object of the Cryptomatte {} is named '{}' (object ...)", path,
+                                          m_direction.cryptomatte, name));
+    }
     return out;
 }
 

@@ -4,6 +4,7 @@
 /// (color/), with their motion vectors and velocity layer decoded (motion/) when the
 /// parameters ask for them.
 
+#include "art/direction.h"
 #include "color/color_pipeline.h"
 #include "config/param_set.h"
 #include "io/frame_reader.h"
@@ -11,6 +12,7 @@
 #include "motion/convention.h"
 #include "sim/stamp.h"
 
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -31,6 +33,8 @@ public:
     /// before it), from `path` or the motion sequence.
     sim::FrameVectors read_motion(const std::string& path, int number, int width, int height) const;
     bool reads_motion() const { return bool(m_motion); }
+    /// Art direction gives some parameters per site (art/direction.h).
+    bool directs() const { return !m_direction.empty(); }
 
     /// The colour space a frame is read in and why (its header's chromaticities, the
     /// config's rules, OpenEXR's convention), and the layer its colour comes from, for
@@ -38,6 +42,8 @@ public:
     struct InputDescription {
         std::string space, why, layer;
         std::vector<std::string> vectors;  ///< "motion: ..." and "velocity: ..." lines
+        std::vector<std::string> direction;  ///< what art direction reads and sets, one line each
+        std::vector<std::string> warnings;   ///< object names that select nothing
     };
     InputDescription describe_input(const std::string& path, int number) const;
 
@@ -54,7 +60,19 @@ private:
     sim::FrameVectors read_vectors(const Vectors& v, const std::string& input, int number, int width, int height,
                                    io::RawFrame* raw, size_t first) const;
 
+    /// Art direction's channels of the input frames (full names, found in the first
+    /// file) and its Cryptomatte's rank channels, appended to a read's extra channels.
+    std::vector<std::string> direction_names(const std::string& file) const;
+    /// The frame's directed parameters (art/direction.h) into `pixels`, from the extra
+    /// channels of `raw` from `first` on and the sequences' frames `number`.
+    void direct(const std::string& path, io::RawFrame& raw, size_t first, int number,
+                sim::FramePixels& pixels) const;
+
     const color::ColorPipeline& m_colour;
+    config::ParamSet m_params;  ///< the shot values art direction starts from
+    art::Direction m_direction;
+    std::map<std::string, io::InputSpec> m_direction_sequences;  ///< by pattern
+    mutable std::optional<std::vector<std::string>> m_direction_channels, m_rank_channels;
     io::ReadOptions m_read;
     std::string m_input_space;  ///< "" = the config's file rules
     std::optional<Vectors> m_motion, m_velocity;

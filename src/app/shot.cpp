@@ -74,6 +74,7 @@ void Shot::deposit(const sim::FramePixels& pixels)
         throw Error(ErrorKind::usage,
                     format("a frame of {}x{} cannot be deposited on a {}x{} simulation", w, h, width(), height()));
     sim::Stamp stamp = sim::build_stamp(pixels, m_rules);
+    m_simulation.direct(pixels.site);  // (a copy: the pixels are the caller's)
     if (m_follow)
         sim::follow_deposit(m_simulation.mutable_state(), stamp, sim::resolve_alpha(pixels, m_rules), m_refresh_rate);
     m_simulation.deposit(stamp);

@@ -51,6 +51,9 @@ public:
     /// working space; in temporal follow only where the carried paper lacks it
     /// (sim::follow_deposit). A frame of another size is an Error(usage).
     void deposit(const sim::FramePixels& pixels);
+    /// The per-site parameters of `pixels` (art direction) for the next steps, without
+    /// depositing it (a resumed shot's: FrameLoop).
+    void direct(const sim::FramePixels& pixels) { m_simulation.direct(pixels.site); }
     /// Temporal follow: carries the paper and its ink from the last frame onto the next
     /// (before its deposit). Nothing in accumulate.
     void carry(const sim::Carry& carry);

@@ -13,6 +13,29 @@ namespace inkplay::cli {
 
 namespace {
 
+/// --map PARAM=SOURCE:LO:HI[:FROM:TO] as the config line "map PARAM, SOURCE, LO, HI[, FROM, TO]" (a
+/// separate sequence's source is PATTERN:CHANNEL, so the numbers are counted from the end).
+std::string map_assignment(const std::string& arg)
+{
+    const size_t eq = arg.find('=');
+    if (eq == std::string::npos)
+        return "map " + arg;  // (refused: "expected key=value")
+    const auto fields = OIIO::Strutil::splits(arg.substr(eq + 1), ":");
+    auto numeric = [&](size_t from) {
+        for (size_t i = from; i < fields.size(); ++i)
+            if (!parse_number(fields[i]))
+                return false;
+        return true;
+    };
+    const size_t numbers = fields.size() >= 5 && numeric(fields.size() - 4) ? 4 : 2;
+    if (fields.size() <= numbers)
+        return "map " + arg.substr(0, eq) + "=" + OIIO::Strutil::join(fields, ",");  // (refused by the table)
+    const std::vector<std::string> source(fields.begin(), fields.end() - long(numbers));
+    std::vector<std::string> values = {OIIO::Strutil::join(source, ":")};
+    values.insert(values.end(), fields.end() - long(numbers), fields.end());
+    return "map " + arg.substr(0, eq) + "=" + OIIO::Strutil::join(values, ",");
+}
+
 void build(OIIO::ArgParse& ap, Options& o)
 {
     using Args = OIIO::cspan<const char*>;
@@ -35,6 +58,10 @@ void build(OIIO::ArgParse& ap, Options& o)
     ap.separator("Parameters:");
     ap.arg("--set").nargs(1).metavar("KEY=VALUE").help("override a parameter (repeatable): --set omega=0.9")
         .action([&](Args a) { o.sets.push_back(last(a)); });
+    ap.arg("--map").nargs(1).metavar("PARAM=CHANNEL:LO:HI")
+        .help("a parameter per site from a channel (repeatable; docs/art-direction.md): --map waterAmount=ctrl.R:0.5:4, "
+              "a separate sequence's: ctrl.#.exr:R:0.5:4, the channel's from..to: Z:4:0.5:2:30")
+        .action([&](Args a) { o.sets.push_back(map_assignment(last(a))); });
     ap.arg("-c").help("list every parameter: syntax, default, range, description")
         .action([&](Args) { o.list_params = true; });
     ap.arg("--config").help("same as -c").action([&](Args) { o.list_params = true; });

@@ -1,5 +1,6 @@
 #include "cli/param_listing.h"
 
+#include "art/direction.h"
 #include "config/presets.h"
 
 #include <string>
@@ -25,6 +26,9 @@ void print_param_table(std::FILE* out)
                      range.empty() ? "" : "   range: ", range.c_str(), def.description.c_str());
         if (!def.why_default.empty())
             std::fprintf(out, "      default because: %s\n", def.why_default.c_str());
+        if (def.mappable)
+            std::fprintf(out, "      per site: takes a map, and values per object and matte (map/object/matte %s)\n",
+                         def.name.c_str());
     }
     for (const auto& family : config::preset_families()) {
         std::fprintf(out, "\n%s: each sets these where nobody else did\n", family.title.c_str());
@@ -41,9 +45,14 @@ void print_param_table(std::FILE* out)
 void print_resolved(const config::ParamSet& params, std::FILE* out)
 {
     for (const auto& def : config::param_table()) {
+        const bool directs = def.type == config::ParamType::map || def.type == config::ParamType::overrides;
+        if (directs && !params.has(def.name))
+            continue;  // (fifteen unset lines would hide the ones that are set)
         const std::string value = params.has(def.name) ? params.written(def.name) : "(unset)";
         std::fprintf(out, "%-20s = %-28s (%s)\n", def.name.c_str(), value.c_str(), params.origin(def.name).c_str());
     }
+    for (const std::string& line : art::direction_of(params).describe())
+        std::fprintf(out, "art direction: %s\n", line.c_str());
 }
 
 }  // namespace inkplay::cli

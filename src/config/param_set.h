@@ -36,6 +36,8 @@ public:
     long long integer(const std::string& name) const;
     bool boolean(const std::string& name) const;
     std::string text(const std::string& name) const;
+    /// The values as given (a map's or an overrides entry's fields); empty: unset.
+    const std::vector<std::string>& values(const std::string& name) const { return entry(name).values; }
     /// "default", "config.txt:4" or "--set".
     std::string origin(const std::string& name) const;
     /// The values as they would be written in a config file.

@@ -22,27 +22,27 @@ ParamDef real(std::string name, std::string def, Range range, std::string group,
               std::string why = {}, int arity = 1)
 {
     return {std::move(name), ParamType::real, arity, std::move(def), std::move(range), {},
-            std::move(group), std::move(desc), std::move(why), {}};
+            std::move(group), std::move(desc), std::move(why), {}, false, {}};
 }
 ParamDef integer(std::string name, std::string def, Range range, std::string group, std::string desc,
                  std::string why = {}, int arity = 1)
 {
     return {std::move(name), ParamType::integer, arity, std::move(def), std::move(range), {},
-            std::move(group), std::move(desc), std::move(why), {}};
+            std::move(group), std::move(desc), std::move(why), {}, false, {}};
 }
 ParamDef boolean(std::string name, std::string def, std::string group, std::string desc)
 {
-    return {std::move(name), ParamType::boolean, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}, {}};
+    return {std::move(name), ParamType::boolean, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}, {}, false, {}};
 }
 ParamDef text(std::string name, std::string def, std::string group, std::string desc)
 {
-    return {std::move(name), ParamType::text, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}, {}};
+    return {std::move(name), ParamType::text, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}, {}, false, {}};
 }
 ParamDef choice(std::string name, std::string def, std::vector<std::string> choices, std::string group,
                 std::string desc, std::vector<std::string> leveled = {})
 {
     return {std::move(name), ParamType::choice, 1, std::move(def), {}, std::move(choices),
-            std::move(group), std::move(desc), {}, std::move(leveled)};
+            std::move(group), std::move(desc), {}, std::move(leveled), false, {}};
 }
 
 /// One of the choices, or one of `leveled` followed by a level 1-9 ("zip:3").
@@ -61,7 +61,7 @@ std::vector<ParamDef> make_table()
                       colour = "Colour (OpenColorIO)", paper = "Paper (thesis 4.4)",
                       flow = "Flow (thesis 3, 4.4)", pig = "Pigment (thesis 4.4.7, MoXi)",
                       fix = "Fixture (thesis 4.3.3, MoXi)", run = "Run",
-                      moving = "Moving shots (docs/motion.md)";
+                      moving = "Moving shots (docs/motion.md)", art = "Art direction (docs/art-direction.md)";
     std::vector<ParamDef> table = {
         // --- Input and output (thesis 4.2.1) ---
         text("tiff_in", "", io, "input image, or the first image of a sequence (.tif, .tiff, .exr)"),
@@ -215,6 +215,28 @@ std::vector<ParamDef> make_table()
              "follow: pixels (plus a quarter of the motion) by which a frame's vectors may disagree with its "
              "neighbour's before the site counts as content coming out from behind another (fresh paper, no ink)"),
     };
+    table.push_back(text("cryptomatte", "CryptoObject", art,
+                         "the Cryptomatte whose names 'object ...' lines select (a view layer's prefix may be left "
+                         "out: CryptoObject finds ViewLayer.CryptoObject)"));
+    for (const char* name : {"waterAmount", "glueAmount", "lambda", "epsilonS", "epsilonB"})
+        for (ParamDef& def : table)
+            if (def.name == name)
+                def.mappable = true;
+    for (size_t i = 0, n = table.size(); i < n; ++i) {
+        if (!table[i].mappable)
+            continue;
+        const std::string target = table[i].name;
+        table.push_back({"map " + target, ParamType::map, 3, "", table[i].range, {}, art,
+                         target + " per site from a channel of the input frames (ctrl.R) or of a sequence "
+                                  "(ctrl.#.exr:R): its 0 .. 1 (or from .. to) onto lo .. hi",
+                         {}, {}, false, target});
+        table.push_back({"object " + target, ParamType::overrides, 2, "", table[i].range, {}, art,
+                         target + " inside Cryptomatte objects (names, wildcards), blended by their coverage",
+                         {}, {}, false, target});
+        table.push_back({"matte " + target, ParamType::overrides, 2, "", table[i].range, {}, art,
+                         target + " inside mattes given as channels (alpha2.A), blended by their coverage",
+                         {}, {}, false, target});
+    }
     for (const std::string p : {"motion", "velocity"}) {
         const bool motion = p == "motion";
         const std::string what = motion ? "the motion vectors" : "the velocity",
@@ -279,6 +301,15 @@ const std::vector<ParamDef>& param_table()
     return table;
 }
 
+std::vector<const ParamDef*> mappable_params()
+{
+    std::vector<const ParamDef*> out;
+    for (const ParamDef& def : param_table())
+        if (def.mappable)
+            out.push_back(&def);
+    return out;
+}
+
 std::string normalize_key(std::string_view key)
 {
     std::string out;
@@ -326,6 +357,8 @@ std::string describe_range(const ParamDef& def)
         return "true|false";
     if (def.type == ParamType::text)
         return "";
+    if (def.type == ParamType::map || def.type == ParamType::overrides)
+        return describe_range(*find_param(def.target));
     const Range& r = def.range;
     const bool has_min = std::isfinite(r.min), has_max = std::isfinite(r.max);
     if (has_min && has_max)
@@ -347,21 +380,86 @@ std::string describe_syntax(const ParamDef& def)
     case ParamType::boolean: type = "<true|false>"; break;
     case ParamType::text: type = "<text>"; break;
     case ParamType::choice: type = "<choice>"; break;
+    case ParamType::map:
+    case ParamType::overrides: break;
     }
+    if (def.type == ParamType::map)
+        return def.name + ", <channel>, <lo>, <hi>[, <from>, <to>]";
+    if (def.type == ParamType::overrides)
+        return def.name + (def.name.rfind("object", 0) == 0 ? ", <name>" : ", <channel>") + ", <value>[, ...]";
     std::string s = def.name;
     for (int i = 0; i < def.arity; ++i)
         s += std::string(", ") + type;
     return s;
 }
 
+namespace {
+
+/// A value of `target` (its own validation: a number in its range).
+std::optional<std::string> validate_value(const ParamDef& target, const std::string& v, const char* what)
+{
+    if (auto problem = validate(target, {v}))
+        return OIIO::Strutil::fmt::format("{} {}: {}", what, v, *problem);
+    return std::nullopt;
+}
+
+std::optional<std::string> validate_map(const ParamDef& def, const std::vector<std::string>& values)
+{
+    using OIIO::Strutil::fmt::format;
+    if (values.size() != 3 && values.size() != 5)
+        return format("expected a channel, lo and hi (and optionally from and to), found {} value{}", values.size(),
+                      values.size() == 1 ? "" : "s");
+    const std::string& source = values[0];
+    const size_t colon = source.rfind(':');
+    if (source.empty() || (colon != std::string::npos && (colon == 0 || colon + 1 == source.size())))
+        return format("'{}' is not a channel (ctrl.R) or a sequence and its channel (ctrl.#.exr:R)", source);
+    const ParamDef& target = *find_param(def.target);
+    for (size_t i = 1; i < 3; ++i)
+        if (auto problem = validate_value(target, values[i], i == 1 ? "lo" : "hi"))
+            return problem;
+    if (values.size() == 5) {
+        double from, to;
+        if (!parse_double(values[3], from) || !parse_double(values[4], to))
+            return format("from and to ('{}', '{}') must be numbers: the channel's values that give lo and hi",
+                          values[3], values[4]);
+        if (from == to)
+            return format("from and to are both {}: the channel's values that give lo and hi must differ", values[3]);
+    }
+    return std::nullopt;
+}
+
+std::optional<std::string> validate_overrides(const ParamDef& def, const std::vector<std::string>& values)
+{
+    using OIIO::Strutil::fmt::format;
+    const bool objects = def.name.rfind("object", 0) == 0;
+    if (values.empty() || values.size() % 2 != 0)
+        return format("expected pairs of {} and value, found {} value{}", objects ? "object name" : "channel",
+                      values.size(), values.size() == 1 ? "" : "s");
+    for (size_t i = 0; i < values.size(); i += 2) {
+        if (values[i].empty())
+            return format("value {}: an empty {}", i + 1, objects ? "object name" : "channel");
+        if (auto problem = validate_value(*find_param(def.target), values[i + 1], values[i].c_str()))
+            return problem;
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<std::string> validate(const ParamDef& def, const std::vector<std::string>& values)
 {
     using OIIO::Strutil::fmt::format;
+    if (def.type == ParamType::map)
+        return validate_map(def, values);
+    if (def.type == ParamType::overrides)
+        return validate_overrides(def, values);
     if ((int)values.size() != def.arity)
         return format("expected {} value{}, found {}", def.arity, def.arity == 1 ? "" : "s", values.size());
     for (const std::string& v : values) {
         switch (def.type) {
         case ParamType::text:
+        case ParamType::map:
+        case ParamType::overrides:
             break;
         case ParamType::choice: {
             if (!is_choice(def, OIIO::Strutil::lower(v)))

@@ -12,7 +12,10 @@
 
 namespace inkplay::config {
 
-enum class ParamType { real, integer, boolean, text, choice };
+/// `map` and `overrides` are art direction's (docs/art-direction.md): a map gives its
+/// target parameter a value per site from a channel (source, lo, hi[, from, to]); an
+/// overrides entry gives it a value inside mattes (pattern or channel, value, ...).
+enum class ParamType { real, integer, boolean, text, choice, map, overrides };
 
 struct Range {
     double min = -std::numeric_limits<double>::infinity();
@@ -33,7 +36,14 @@ struct ParamDef {
     std::string description; ///< one line
     std::string why_default; ///< for unpublished values: why this default
     std::vector<std::string> leveled;  ///< choice only: choices that also take a level 1-9, as in zip:3
+    /// The model takes this parameter per site (a map, per-object values): the table
+    /// then also has "map <name>", "object <name>" and "matte <name>".
+    bool mappable = false;
+    std::string target;      ///< map and overrides: the parameter they set
 };
+
+/// The parameters that take maps, in the table's order.
+std::vector<const ParamDef*> mappable_params();
 
 const std::vector<ParamDef>& param_table();
 

@@ -282,13 +282,26 @@ void find_colour_channels(const OIIO::ImageSpec& spec, const std::string& path, 
         }
 }
 
+namespace {
+/// The string attributes a Cryptomatte writes (cryptomatte/<key>/name ...).
+std::vector<std::pair<std::string, std::string>> cryptomatte_attributes(const OIIO::ImageSpec& spec)
+{
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const OIIO::ParamValue& p : spec.extra_attribs)
+        if (OIIO::Strutil::starts_with(p.name().string(), "cryptomatte/") && p.type() == OIIO::TypeString)
+            out.emplace_back(p.name().string(), p.get_string());
+    return out;
+}
+}  // namespace
+
 FrameHeader read_header(const std::string& path, const ReadOptions& options)
 {
     OIIO::ImageSpec spec;
     auto in = open_checked(path, options.part, options.max_pixels, spec);
     std::string why;
     const std::string layer = options.layer.empty() ? default_colour_layer(spec, why).value_or("") : options.layer;
-    return {spec.full_width, spec.full_height, chromaticities_in(spec), layer, spec.channelnames};
+    return {spec.full_width, spec.full_height, chromaticities_in(spec), layer, spec.channelnames,
+            cryptomatte_attributes(spec)};
 }
 
 RawFrame read_frame(const std::string& path, const ReadOptions& options)
@@ -318,6 +331,7 @@ RawFrame read_frame(const std::string& path, const ReadOptions& options)
     frame.height = spec.full_height;
     frame.layer = layer;
     frame.chromaticities = chromaticities_in(spec);
+    frame.cryptomatte = cryptomatte_attributes(spec);
     // Each plane and the channel it takes: R G B, then alpha, water, glue when present.
     std::vector<std::pair<image::Plane*, int>> wanted;
     frame.extra.resize(extra.size());

@@ -46,6 +46,7 @@ struct RawFrame {
     std::optional<image::Plane> water;  ///< a `water` channel, when the file has one
     std::optional<image::Plane> glue;   ///< a `glue` channel, when the file has one
     std::vector<image::Plane> extra;    ///< ReadOptions::extra_channels, as stored (never unpremultiplied)
+    std::vector<std::pair<std::string, std::string>> cryptomatte;  ///< the header's cryptomatte/... attributes
 };
 
 /// Throws Error(input_missing) or Error(input_corrupt), naming the file and the cause.
@@ -57,6 +58,7 @@ struct FrameHeader {
     std::vector<float> chromaticities;  ///< (8 floats) when the file has them
     std::string layer;                  ///< the layer read_frame takes the colour from ("" = bare R G B)
     std::vector<std::string> channels;  ///< every channel's name
+    std::vector<std::pair<std::string, std::string>> cryptomatte;  ///< the cryptomatte/... attributes
 };
 FrameHeader read_header(const std::string& path, const ReadOptions& options = {});
 

@@ -26,7 +26,9 @@ void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books)
                 books.divergence = {true, x, y, rho, speed};
             float evaporated = 0.f;
             const float exposed = site_exposure(st, st.rho_prev, x, y);
-            const float rate = evaporation_rate(p, exposed, st.relief.row(y)[x]);
+            const float epsilon_b = at_site(site_row(p.epsilon_b_at, y), p.epsilon_b, x);
+            const float rate = evaporation_rate(at_site(site_row(p.epsilon_s_at, y), p.epsilon_s, x), epsilon_b,
+                                                p.epsilon_relief, exposed, st.relief.row(y)[x]);
             if (rho > 0.f && rate > 0.f) {
                 // Evaporation, never below zero; every f_i shrinks alike, so the
                 // velocity is unchanged.
@@ -36,7 +38,7 @@ void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books)
                     st.f[i].row(y)[x] *= keep;
                 evaporated = rho - after;
                 // The books: the boundary's share is what epsilon_b added to the rate.
-                const double from_sides = std::min(double(evaporated), double(p.epsilon_b * exposed));
+                const double from_sides = std::min(double(evaporated), double(epsilon_b * exposed));
                 const double from_top = double(evaporated) - from_sides;
                 surface += from_top;
                 boundary += double(evaporated) - from_top;

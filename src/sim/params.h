@@ -4,7 +4,20 @@
 /// reasons live in the one parameter table (config/param_table.cpp); this struct only
 /// carries the resolved values into sim/, which knows no config files.
 
+#include "sim/planes.h"
+
+#include <memory>
+#include <optional>
+
 namespace inkplay::sim {
+
+/// Art direction (docs/art-direction.md): the parameters the model takes per site,
+/// each a plane of its value where a shot directs it (a map, per-object values), else
+/// empty. Only what a shot directs is allocated and read.
+struct SitePlanes {
+    std::optional<Plane> lambda, epsilon_s, epsilon_b;
+    bool empty() const { return !lambda && !epsilon_s && !epsilon_b; }
+};
 
 struct InkParams {
     // Flow (thesis eq. 1-4, 11-12)
@@ -38,6 +51,25 @@ struct InkParams {
     bool boundary_trimming = false;
     float trim_scale = 0;  ///< rscale
     float trim_bias = 0;   ///< rbias
+    // Per site where directed (SitePlanes; null: the value above everywhere), kept
+    // alive by `site`.
+    const Plane* lambda_at = nullptr;
+    const Plane* epsilon_s_at = nullptr;
+    const Plane* epsilon_b_at = nullptr;
+    std::shared_ptr<const SitePlanes> site;
 };
+
+/// `p` with `planes` as its per-site values (an empty SitePlanes: none).
+inline void direct(InkParams& p, SitePlanes planes)
+{
+    auto owner = std::make_shared<const SitePlanes>(std::move(planes));
+    p.lambda_at = owner->lambda ? &*owner->lambda : nullptr;
+    p.epsilon_s_at = owner->epsilon_s ? &*owner->epsilon_s : nullptr;
+    p.epsilon_b_at = owner->epsilon_b ? &*owner->epsilon_b : nullptr;
+    p.site = owner->empty() ? nullptr : std::move(owner);
+}
+
+/// Row y of a directed parameter's plane, or null where the shot gives one value.
+inline const float* site_row(const Plane* plane, int y) { return plane ? plane->row(y) : nullptr; }
 
 }  // namespace inkplay::sim

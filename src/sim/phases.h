@@ -108,14 +108,22 @@ inline float site_exposure(const State& st, const Plane& rho_start, int x, int y
 /// (docs/model.md, "Evaporation"): epsilon_s from its top, more on the paper's
 /// peaks (its relief), less in its valleys, and epsilon_b more where its sides
 /// face dry paper.
+inline float evaporation_rate(float epsilon_s, float epsilon_b, float epsilon_relief, float exposed, float relief)
+{
+    return epsilon_s * (1.f + epsilon_relief * (2.f * relief - 1.f)) + epsilon_b * exposed;
+}
 inline float evaporation_rate(const InkParams& p, float exposed, float relief)
 {
-    return p.epsilon_s * (1.f + p.epsilon_relief * (2.f * relief - 1.f)) + p.epsilon_b * exposed;
+    return evaporation_rate(p.epsilon_s, p.epsilon_b, p.epsilon_relief, exposed, relief);
 }
 
 /// Thesis 4.3.1's receptivity max(1 - rho/lambda, m): the share of the standing water
 /// that paper holding rho takes up in a step (dry paper all of it).
-inline float receptivity(const InkParams& p, float rho) { return std::max(1.f - rho / p.lambda, p.base_mask); }
+inline float receptivity(float lambda, float base_mask, float rho) { return std::max(1.f - rho / lambda, base_mask); }
+inline float receptivity(const InkParams& p, float rho) { return receptivity(p.lambda, p.base_mask, rho); }
+
+/// A directed parameter at site x of row `row` (site_row), or the shot's value.
+inline float at_site(const float* row, float value, int x) { return row ? row[x] : value; }
 
 /// Lattice velocity bound applied by the clamp of phase 6 and by collision: low Mach
 /// (|u| / c_s ~ 0.26), the stable range measured in docs/platform.md.

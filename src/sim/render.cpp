@@ -78,11 +78,11 @@ const std::vector<std::string>& aov_names()
     // The first ten are thesis 4.2.3's number keys 0-9.
     static const std::vector<std::string> names = {"water", "velocity", "surface", "flow",   "fixture",    "glue",
                                                    "kappa", "grain",    "alum",    "pinning", "height", "evaporation",
-                                                   "motion"};
+                                                   "motion",  "direction"};
     return names;
 }
 
-Aov aov(const State& st, const std::string& name)
+Aov aov(const State& st, const std::string& name, const InkParams* params)
 {
     const Channels ch = st.channels;
     auto pigments = [&](const std::vector<Plane>& planes, Aov a) {
@@ -122,6 +122,22 @@ Aov aov(const State& st, const std::string& name)
             throw Error(ErrorKind::usage, "the AOV 'motion' is the motion the paper was carried by between frames: "
                                           "it needs temporal = follow");
         return {name, {"x", "y"}, {&st.carried->moved_x, &st.carried->moved_y}};
+    }
+    if (name == "direction") {  // the parameters the model takes per site (art direction)
+        Aov a{name, {"lambda", "epsilonS", "epsilonB"}, {}, {}};
+        const InkParams none;
+        const InkParams& p = params ? *params : none;
+        for (auto [plane, value] : {std::pair{p.lambda_at, p.lambda}, {p.epsilon_s_at, p.epsilon_s},
+                                    {p.epsilon_b_at, p.epsilon_b}}) {
+            if (!plane) {
+                auto constant = std::make_shared<Plane>(st.width(), st.height(), Plane::Uninitialized{});
+                constant->fill(value);
+                a.owned.push_back(constant);
+                plane = constant.get();
+            }
+            a.planes.push_back(plane);
+        }
+        return a;
     }
     std::string list;
     for (const auto& n : aov_names()) {

@@ -7,6 +7,7 @@
 #include "sim/state.h"
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,11 +34,13 @@ struct Aov {
     std::string name;                  ///< layer name, e.g. "velocity"
     std::vector<std::string> channels; ///< channel suffixes, e.g. {"x", "y"}
     std::vector<const Plane*> planes;  ///< one per channel
+    std::vector<std::shared_ptr<const Plane>> owned = {};  ///< planes made for the map (a constant's)
 };
 
 /// The maps, in the order of thesis 4.2.3's number keys 0-9.
 const std::vector<std::string>& aov_names();
-/// The map called `name`, or throws Error(usage) listing the names.
-Aov aov(const State& st, const std::string& name);
+/// The map called `name`, or throws Error(usage) listing the names. "direction" (the
+/// per-site parameters, art direction) shows `params`' values: directed or constant.
+Aov aov(const State& st, const std::string& name, const InkParams* params = nullptr);
 
 }  // namespace inkplay::sim

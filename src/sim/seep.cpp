@@ -16,7 +16,8 @@ void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity_fi
             // Eq. 7: the fibres take what they have room for, at the paper's
             // receptivity (thesis 4.3.1): wet paper takes up only baseMask of the
             // standing water in a step.
-            const float phi = clampf(s[x] * receptivity(p, rho), 0.f, p.pi - rho);
+            const float lambda = at_site(site_row(p.lambda_at, y), p.lambda, x);
+            const float phi = clampf(s[x] * receptivity(lambda, p.base_mask, rho), 0.f, p.pi - rho);
             if (phi > 0.f) {
                 // Eq. 8, with the rho before seeping.
                 for (int c = 0; c < nc; ++c) {

@@ -156,6 +156,14 @@ void Simulation::find_active_tiles()
         }
 }
 
+void Simulation::direct(SitePlanes planes)
+{
+    for (const std::optional<Plane>* p : {&planes.lambda, &planes.epsilon_s, &planes.epsilon_b})
+        if (*p && ((*p)->width() != m_state.width() || (*p)->height() != m_state.height()))
+            throw Error(ErrorKind::internal, "a directed parameter's plane differs in size from the simulation");
+    sim::direct(m_params, std::move(planes));
+}
+
 void Simulation::deposit(const Stamp& stamp)
 {
     if (stamp.width() != m_state.width() || stamp.height() != m_state.height())

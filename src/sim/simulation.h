@@ -43,6 +43,10 @@ public:
 
     /// Phase 1: puts a frame on the surface layer; it seeps in on the next step().
     void deposit(const Stamp& stamp);
+    /// Art direction: the parameters a shot gives per site, for the steps from now on
+    /// (until the next call; an empty SitePlanes: the shot's values everywhere). Each
+    /// plane is the canvas' size, or Error(internal).
+    void direct(SitePlanes planes);
     /// Phases 2-8 of docs/model.md. Throws Error(numerical) naming the step and site when
     /// the numbers leave the model's domain.
     void step();

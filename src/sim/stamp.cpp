@@ -80,6 +80,10 @@ Stamp build_stamp(const FramePixels& frame, const StampRules& rules, Channels ch
             const float* layer = frame.water->row(y);
             for (int x = 0; x < w; ++x)
                 water[x] = std::max(layer[x], 0.f);
+        } else if (frame.water_amount) {
+            const float* amount = frame.water_amount->row(y);
+            for (int x = 0; x < w; ++x)
+                water[x] = a[x] * amount[x];
         } else {
             for (int x = 0; x < w; ++x)
                 water[x] = a[x] * rules.water_amount;
@@ -105,6 +109,8 @@ Stamp build_stamp(const FramePixels& frame, const StampRules& rules, Channels ch
             const float* layer = frame.glue->row(y);
             for (int x = 0; x < w; ++x)
                 glue[x] = std::max(layer[x], 0.f);
+        } else if (frame.glue_amount) {
+            std::copy(frame.glue_amount->row(y), frame.glue_amount->row(y) + w, glue);
         } else {
             std::fill(glue, glue + w, rules.glue_amount);
         }

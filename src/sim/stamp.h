@@ -5,6 +5,7 @@
 
 #include "sim/channels.h"
 #include "sim/motion_field.h"
+#include "sim/params.h"
 #include "sim/planes.h"
 
 #include <array>
@@ -37,6 +38,12 @@ struct FramePixels {
     std::optional<std::array<Plane, 2>> velocity;
     /// The frame's motion vectors (motionVectors), for temporal follow.
     std::optional<FrameVectors> motion;
+    /// Art direction (docs/art-direction.md): waterAmount and glueAmount per site, where
+    /// a map or a matte gives them; a water or glue layer still wins.
+    std::optional<Plane> water_amount, glue_amount;
+    /// The other directed parameters' values per site, for the steps after this
+    /// frame's deposit (SiteParams).
+    SitePlanes site;
 };
 
 /// Thesis 4.3.1's alpha rules and the deposit amounts.

@@ -51,6 +51,17 @@ struct BlockNotes {
             exposed[x] = exposure(axial, diagonal);
         }
     }
+    const float* eps_s = site_row(p.epsilon_s_at, y);
+    const float* eps_b = site_row(p.epsilon_b_at, y);
+    if (eps_s || eps_b) {  // directed (art direction): the same sums with the sites' values
+        for (int j = 0; j < n; ++j) {
+            const float exposed = notes.sides[j], b = at_site(eps_b, epsilon_b, x0 + j);
+            notes.rate[j] = evaporation_rate(at_site(eps_s, p.epsilon_s, x0 + j), b, p.epsilon_relief, exposed,
+                                             relief[j]);
+            notes.sides[j] = b * exposed;
+        }
+        return;
+    }
 #pragma GCC ivdep
     for (int j = 0; j < n; ++j) {
         const float exposed = notes.sides[j];

@@ -61,9 +61,17 @@ void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity, b
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
             const int n = std::min(kBlock, tile.x1 - b0);
             int seeping = 0;
-            for (int j = 0; j < n; ++j) {  // eq. 7 at the receptivity (= sim::seep)
-                phi[j] = clampf(s[b0 + j] * receptivity(p, rho[b0 + j]), 0.f, pi - rho[b0 + j]);
-                seeping |= phi[j] > 0.f;
+            if (const float* lambda = site_row(p.lambda_at, y)) {  // directed (art direction)
+                for (int j = 0; j < n; ++j) {
+                    phi[j] = clampf(s[b0 + j] * receptivity(lambda[b0 + j], p.base_mask, rho[b0 + j]), 0.f,
+                                    pi - rho[b0 + j]);
+                    seeping |= phi[j] > 0.f;
+                }
+            } else {
+                for (int j = 0; j < n; ++j) {  // eq. 7 at the receptivity (= sim::seep)
+                    phi[j] = clampf(s[b0 + j] * receptivity(p, rho[b0 + j]), 0.f, pi - rho[b0 + j]);
+                    seeping |= phi[j] > 0.f;
+                }
             }
             // Once the surface has seeped, most blocks have nothing to add: their
             // pigment and distributions are left untouched (the selects below would

@@ -1,0 +1,84 @@
+#pragma once
+/// \file direction.h
+/// Art direction (docs/art-direction.md): the parameters a shot gives per site. A map
+/// takes a parameter's value from a channel (lo at the channel's `from`, hi at its
+/// `to`, clamped between); per-object values replace it inside Cryptomatte objects
+/// and per-matte values inside mattes given as channels, each blended by its
+/// coverage, so that the edges between objects stay soft. What the config says
+/// (`map waterAmount, ctrl.R, 0.5, 4`; `object waterAmount, hero*, 3`; `matte
+/// epsilonS, alpha2.A, 0.004`) becomes a Direction; each frame's channels and
+/// Cryptomatte then resolve it to planes.
+
+#include "art/cryptomatte.h"
+#include "config/param_set.h"
+#include "image/plane.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace inkplay::art {
+
+/// A channel of the input frames (sequence empty) or of a separate sequence.
+struct ChannelRef {
+    std::string sequence;  ///< a pattern (ctrl.#.exr); empty: the input frames
+    std::string channel;   ///< a full name (ctrl.R), or its last parts (Z finds ViewLayer.Depth.Z)
+    bool operator<(const ChannelRef& o) const
+    {
+        return std::tie(sequence, channel) < std::tie(o.sequence, o.channel);
+    }
+};
+
+struct ParamMap {
+    std::string param;  ///< the table's name: waterAmount
+    ChannelRef source;
+    float lo = 0, hi = 1;    ///< the parameter's values at from and at to
+    float from = 0, to = 1;  ///< the channel's values that give lo and hi
+};
+
+struct Override {
+    std::string param;
+    bool object = true;   ///< a Cryptomatte object name (wildcards); else a matte channel
+    std::string name;     ///< the name pattern, or the channel (in the input frames)
+    float value = 0;
+};
+
+struct Direction {
+    std::vector<ParamMap> maps;
+    std::vector<Override> overrides;  ///< applied in this order, each over what came before
+    std::string cryptomatte;          ///< the Cryptomatte the objects are named in
+    bool empty() const { return maps.empty() && overrides.empty(); }
+    bool uses_cryptomatte() const;
+    /// The parameters directed, in the table's order.
+    std::vector<std::string> params() const;
+    /// The channels read, each once (input frames' first).
+    std::vector<ChannelRef> channels() const;
+    /// One line per map and per override, for --check and the start-up report.
+    std::vector<std::string> describe() const;
+};
+
+/// The Direction a parameter set gives (validated already by the table).
+Direction direction_of(const config::ParamSet& params);
+
+/// What one frame holds for a Direction: each ChannelRef's plane, its Cryptomatte.
+struct FrameMattes {
+    std::map<ChannelRef, image::Plane> channels;
+    const CryptomatteHeader* cryptomatte = nullptr;
+    std::vector<image::Plane> ranks;  ///< id, coverage, id, coverage ... (rank_channels)
+};
+
+/// Each directed parameter's value per site: its shot value (`params`), then its map,
+/// then the overrides in order, v = lerp(v, value, coverage) (exact where the coverage
+/// is 0 or 1, and a map exact at lo and hi: a constant map gives the plain value's bits).
+std::map<std::string, image::Plane> resolve(const Direction& direction, const config::ParamSet& params,
+                                            const FrameMattes& frame, int width, int height);
+
+/// The full name of `wanted` among a file's channels: itself, or the one channel whose
+/// name ends in "." + wanted; an Error(input_corrupt) naming `file` otherwise.
+std::string find_channel(const std::string& wanted, const std::vector<std::string>& channels,
+                         const std::string& file);
+
+/// The object patterns of `direction` that select nothing in `header`'s manifest.
+std::vector<std::string> unmatched_objects(const Direction& direction, const CryptomatteHeader& header);
+
+}  // namespace inkplay::art
