@@ -313,6 +313,38 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
     return results;
 }
 
+/// Art direction's cost: the fully wet HD step with three parameters given per site
+/// (receptivity and both evaporations, ramps across the frame) against the same step
+/// with none, measured in turns so that the machine's drift falls on both.
+std::vector<Result> direction_cases(int w, int h, int threads, bool quick)
+{
+    sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
+    const sim::InkParams p = sim.params();
+    auto ramp = [&](float lo, float hi) {
+        sim::Plane plane(w, h);
+        tbb::parallel_for(0, h, [&](int y) {
+            for (int x = 0; x < w; ++x)
+                plane.at(x, y) = lo + (hi - lo) * float(x) / float(w);
+        });
+        return plane;
+    };
+    double plain = 1e30, mapped = 1e30;
+    for (int round = 0; round < (quick ? 1 : 3); ++round) {
+        sim.direct({});
+        plain = std::min(plain, time_per_step([&] { sim.step(); }, 2, quick ? 1 : 3));
+        sim.direct({ramp(0.5f * p.lambda, p.lambda), ramp(0.f, 2.f * p.epsilon_s), ramp(0.f, 2.f * p.epsilon_b)});
+        mapped = std::min(mapped, time_per_step([&] { sim.step(); }, 2, quick ? 1 : 3));
+    }
+    const size_t bytes = sim::bytes_per_site_step({}, !g_reference, g_tile_height);
+    Result none = make("direction", w, h, threads, plain, bytes);
+    none.note = "  (no maps)";
+    Result three = make("direction", w, h, threads, mapped, bytes + 3 * sizeof(float));
+    three.note = OIIO::Strutil::fmt::format("  (three maps: lambda, epsilonS, epsilonB: {:+.1f} % of the step, "
+                                            "+{} B/site)",
+                                            100.0 * (mapped / plain - 1.0), 3 * sizeof(float));
+    return {none, three};
+}
+
 /// A case on a canvas whose state fits in the last-level cache: is the step waiting
 /// on memory? (Its "ratio to the triad" is traffic the cache served.)
 Result in_cache(Result r)
@@ -354,6 +386,9 @@ std::vector<Result> run_cases(int threads, const Options& options, const std::st
             results.push_back(r);
     if (wanted("follow"))
         for (const Result& r : follow_cases(sw, sh, threads, quick))
+            results.push_back(r);
+    if (wanted("direction"))
+        for (const Result& r : direction_cases(sw, sh, threads, quick))
             results.push_back(r);
     if (!options.reference && (wanted("e2e") || wanted("e2e_nowrite")))  // the CLI runs the fast path only
         for (const Result& r : e2e_cases(sw, sh, threads, inkplay))

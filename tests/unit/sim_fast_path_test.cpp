@@ -93,6 +93,26 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
                 s.deposit(disc_stamp(83, 59, 45, 30, 9, 1.5f, 0.3f, 0.8f));
         });
     }
+    SUBCASE("directed: receptivity and both evaporations per site (art direction)")
+    {
+        check_scene(defaults, 71, 53, 140, [](sim::Simulation& s, int step) {
+            if (step != 0 && step != 70)
+                return;
+            sim::SitePlanes planes;
+            planes.lambda = image::Plane(71, 53);
+            planes.epsilon_s = image::Plane(71, 53);
+            planes.epsilon_b = image::Plane(71, 53);
+            for (int y = 0; y < 53; ++y)
+                for (int x = 0; x < 71; ++x) {  // ramps across and down, a different one each time
+                    const float t = float(x) / 70.f, u = float(y) / 52.f;
+                    planes.lambda->at(x, y) = 0.3f + 0.7f * (step ? u : t);
+                    planes.epsilon_s->at(x, y) = 0.008f * (step ? t : u);
+                    planes.epsilon_b->at(x, y) = 0.05f * t * u;
+                }
+            s.direct(std::move(planes));
+            s.deposit(disc_stamp(71, 53, step ? 40.f : 28.f, 26, 12, 2.5f));
+        });
+    }
     SUBCASE("fast evaporation, over-relaxed, much glue: sites run dry and fix")
     {
         sim::InkParams p = defaults;
