@@ -45,7 +45,7 @@ target_link_libraries(inkplay_motion PUBLIC inkplay_config inkplay_sim)
 
 # art/: art direction: parameter maps, Cryptomatte mattes, per-object values.
 add_library(inkplay_art STATIC art/cryptomatte.cpp art/direction.cpp)
-target_link_libraries(inkplay_art PUBLIC inkplay_config inkplay_image OpenImageIO::OpenImageIO_Util)
+target_link_libraries(inkplay_art PUBLIC inkplay_config inkplay_sim OpenImageIO::OpenImageIO_Util)
 
 # app/: the frame loop.
 add_library(inkplay_app STATIC

@@ -8,6 +8,7 @@
 // range is open or unbounded (the explanation says which). `config` loads a thesis config file, so every parameter
 // of the table is reachable; an exposed parameter the host sets wins over it.
 
+#include "art/direction.h"
 #include "app/shot.h"
 #include "common/error.h"
 #include "common/numbers.h"
@@ -136,6 +137,11 @@ struct Instance {
             return session.get();
         try {
             auto params = inkplay::config::resolve_params(config, assignments());
+            if (!inkplay::art::direction_of(params).empty())
+                throw inkplay::Error(inkplay::ErrorKind::config,
+                                     "art direction (map, object and matte lines) reads channels and Cryptomattes "
+                                     "of the input files or a second input, and a frei0r filter is handed one RGBA "
+                                     "frame: it cannot; direct the shot with the inkplay CLI or the Python module");
             session = std::make_unique<inkplay::app::Shot>(std::move(params), width, height, inkplay::app::Shot::Setup{});
             for (const auto& w : session->warnings())
                 std::fprintf(stderr, "inkplay frei0r: warning: %s\n", w.c_str());

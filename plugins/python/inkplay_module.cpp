@@ -3,6 +3,7 @@
 // CLI's own FrameSource / FrameSink (files in and out, colour-managed), so a shot
 // driven from Python gives the CLI's frames bit for bit.
 
+#include "art/direction.h"
 #include "app/frame_sink.h"
 #include "image/pixels.h"
 #include "app/frame_source.h"
@@ -82,6 +83,42 @@ std::array<sim::Plane, 2> velocity_from_array(const py::array& input, int width,
         for (int x = 0; x < width; ++x)
             for (int k = 0; k < 2; ++k)
                 out[k].at(x, y) = v(y, x, k);
+    return out;
+}
+
+/// deposit's maps: {parameter: (height, width) array of its values}, each value checked
+/// against the parameter's range (the first bad one named) like a config value.
+std::map<std::string, sim::Plane> maps_from_arrays(const py::dict& maps, int width, int height)
+{
+    std::map<std::string, sim::Plane> out;
+    for (const auto& [key, value] : maps) {
+        const std::string name = py::str(key).cast<std::string>();
+        const config::ParamDef* def = config::find_param(name);
+        if (!def || !def->mappable) {
+            std::string names;
+            for (const config::ParamDef* d : config::mappable_params())
+                names += (names.empty() ? "" : ", ") + d->name;
+            throw Error(ErrorKind::usage, "deposit: maps: '" + name + "' takes no map; those that do: " + names);
+        }
+        const py::array input = py::array::ensure(value);
+        if (input.ndim() != 2 || input.shape(0) != height || input.shape(1) != width)
+            throw Error(ErrorKind::usage, "deposit: maps: " + def->name + " must be an array of shape (" +
+                                              std::to_string(height) + ", " + std::to_string(width) + ")");
+        const auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(input);
+        const auto v = a.unchecked<2>();
+        sim::Plane plane(width, height);
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) {
+                const float f = v(y, x);
+                if (!(f >= def->range.min && f <= def->range.max) ||
+                    (def->range.min_open && f == def->range.min))
+                    throw Error(ErrorKind::usage, "deposit: maps: " + def->name + " at (" + std::to_string(x) +
+                                                      ", " + std::to_string(y) + ") is " + py::str(py::float_(f))
+                                                      .cast<std::string>() + ", outside " + config::describe_range(*def));
+                plane.at(x, y) = f;
+            }
+        out[def->name] = std::move(plane);
+    }
     return out;
 }
 
@@ -176,7 +213,7 @@ public:
     std::pair<int, int> position() const { return {m_session->position().next_frame, m_session->position().steps_done}; }
 
     void deposit(const py::object& image, const std::optional<std::string>& colorspace, bool premultiplied,
-                 const std::optional<py::array>& velocity)
+                 const std::optional<py::array>& velocity, const std::optional<py::dict>& maps)
     {
         sim::FramePixels pixels;
         std::string from = colorspace.value_or("");
@@ -206,6 +243,8 @@ public:
             colour().convert({&pixels.rgb[0], &pixels.rgb[1], &pixels.rgb[2]}, from, colour().working_space());
         if (velocity)
             pixels.velocity = velocity_from_array(*velocity, width(), height());
+        if (maps)
+            art::give(maps_from_arrays(*maps, width(), height()), pixels);
         deposited(pixels);
     }
 
@@ -234,7 +273,7 @@ public:
     py::array aov(const std::string& name, py::handle self) const
     {
         const sim::State& st = m_session->simulation().state();
-        const sim::Aov map = sim::aov(st, name);
+        const sim::Aov map = sim::aov(st, name, &m_session->simulation().params());
         // The flow planes trade buffers with scratch every step, and the fast step trades
         // rho's with rho_prev's: a view of them would go stale (after an odd number of
         // steps it would show the last step's water), so those (and every multi-channel
@@ -331,12 +370,14 @@ PYBIND11_MODULE(inkplay, m)
         .def_property_readonly("position", &PySimulation::position,
                                "(frames deposited, steps run since the last one): what a checkpoint resumes at.")
         .def("deposit", &PySimulation::deposit, py::arg("image"), py::arg("colorspace") = py::none(),
-             py::arg("premultiplied") = false, py::arg("velocity") = py::none(),
+             py::arg("premultiplied") = false, py::arg("velocity") = py::none(), py::arg("maps") = py::none(),
              "Deposits a frame: a (height, width, 3|4) NumPy array (float, or uint8/uint16 as 0..1; straight "
              "colour unless premultiplied=True) in the working space unless `colorspace` names its space, or "
              "an OpenImageIO.ImageBuf (its space from `colorspace` or the config's file rules, its alpha as OIIO "
              "says). Alpha, water and glue follow the thesis' rules. `velocity`, a (height, width, 2) array in "
-             "sites per step (y down), is imposed where the frame deposits, as a velocity layer is.")
+             "sites per step (y down), is imposed where the frame deposits, as a velocity layer is. `maps`, "
+             "{parameter: (height, width) array}, gives parameters per site (art direction: waterAmount, glueAmount, "
+             "lambda, epsilonS, epsilonB), in the parameter's units, for this frame and the steps after it.")
         .def("deposit_file", &PySimulation::deposit_file, py::arg("path"),
              "Reads and deposits an image file exactly as the CLI does.")
         .def("step", &PySimulation::step, py::arg("steps") = py::none(),

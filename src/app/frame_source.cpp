@@ -133,20 +133,7 @@ void FrameSource::direct(const std::string& path, io::RawFrame& raw, size_t firs
         for (size_t i = 0; i < channels.size(); ++i)
             frame.channels[{pattern, channels[i]}] = std::move(read.extra[i]);
     }
-    for (auto& [name, plane] : art::resolve(m_direction, m_params, frame, raw.width, raw.height)) {
-        if (name == "waterAmount")
-            pixels.water_amount = std::move(plane);
-        else if (name == "glueAmount")
-            pixels.glue_amount = std::move(plane);
-        else if (name == "lambda")
-            pixels.site.lambda = std::move(plane);
-        else if (name == "epsilonS")
-            pixels.site.epsilon_s = std::move(plane);
-        else if (name == "epsilonB")
-            pixels.site.epsilon_b = std::move(plane);
-        else
-            throw Error(ErrorKind::internal, "art direction resolved " + name + ", which the model does not take");
-    }
+    art::give(art::resolve(m_direction, m_params, frame, raw.width, raw.height), pixels);
 }
 
 sim::FrameVectors FrameSource::read_vectors(const Vectors& v, const std::string& input, int number, int width,

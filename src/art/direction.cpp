@@ -147,6 +147,29 @@ std::map<std::string, image::Plane> resolve(const Direction& direction, const co
     return out;
 }
 
+void give(std::map<std::string, image::Plane> values, sim::FramePixels& pixels)
+{
+    for (auto& [name, plane] : values) {
+        if (name == "waterAmount")
+            pixels.water_amount = std::move(plane);
+        else if (name == "glueAmount")
+            pixels.glue_amount = std::move(plane);
+        else if (name == "lambda")
+            pixels.site.lambda = std::move(plane);
+        else if (name == "epsilonS")
+            pixels.site.epsilon_s = std::move(plane);
+        else if (name == "epsilonB")
+            pixels.site.epsilon_b = std::move(plane);
+        else {
+            std::vector<std::string> names;
+            for (const config::ParamDef* def : config::mappable_params())
+                names.push_back(def->name);
+            throw Error(ErrorKind::usage, format("'{}' takes no value per site; those that do: {}", name,
+                                                 OIIO::Strutil::join(names, ", ")));
+        }
+    }
+}
+
 std::string find_channel(const std::string& wanted, const std::vector<std::string>& channels, const std::string& file)
 {
     if (std::find(channels.begin(), channels.end(), wanted) != channels.end())

@@ -12,6 +12,7 @@
 #include "art/cryptomatte.h"
 #include "config/param_set.h"
 #include "image/plane.h"
+#include "sim/stamp.h"
 
 #include <map>
 #include <string>
@@ -72,6 +73,11 @@ struct FrameMattes {
 /// is 0 or 1, and a map exact at lo and hi: a constant map gives the plain value's bits).
 std::map<std::string, image::Plane> resolve(const Direction& direction, const config::ParamSet& params,
                                             const FrameMattes& frame, int width, int height);
+
+/// Hands each directed parameter's plane (by the table's name) to where the model
+/// takes it: the stamp's water and glue amounts, the steps' SitePlanes. A name the
+/// model does not take per site is an Error(usage) listing those it does.
+void give(std::map<std::string, image::Plane> values, sim::FramePixels& pixels);
 
 /// The full name of `wanted` among a file's channels: itself, or the one channel whose
 /// name ends in "." + wanted; an Error(input_corrupt) naming `file` otherwise.

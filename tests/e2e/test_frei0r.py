@@ -170,3 +170,16 @@ def test_a_seek_backwards_restarts_and_the_same_time_repeats_the_frame():
     after_seek = [host.update(instance, t / 25, rgba8(t)) for t in range(2)]  # time went down: start again
     assert np.array_equal(after_seek[0], first[0]) and np.array_equal(after_seek[1], first[1])
     host.lib.f0r_destruct(instance)
+
+
+def test_art_direction_is_refused_with_why_and_frames_pass_through(tmp, capfd):
+    cfg = tmp / "directed.txt"
+    cfg.write_text("map waterAmount, ctrl.R, 0.5, 4\n")
+    host = Frei0r()
+    instance = host.lib.f0r_construct(W, H)
+    text = ctypes.c_char_p(str(cfg).encode())
+    host.lib.f0r_set_param_value(instance, ctypes.byref(text), 0)
+    frame = rgba8(0)
+    assert np.array_equal(host.update(instance, 0.0, frame), frame)
+    host.lib.f0r_destruct(instance)
+    assert "a frei0r filter is handed one RGBA frame: it cannot" in capfd.readouterr().err

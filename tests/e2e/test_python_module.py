@@ -217,3 +217,29 @@ def test_a_velocity_given_with_a_deposit_pushes_the_ink_and_a_wrong_shape_is_ref
     assert lean["right"] > lean["still"] + 0.02, lean
     with pytest.raises(inkplay.Error, match=r"shape \(40, 64, 2\)"):
         sim.deposit(frame, velocity=np.zeros((40, 64), np.float32))
+
+
+def test_maps_given_with_a_deposit_direct_its_parameters_and_a_wrong_one_is_refused(tmp):
+    frame = stroke_rgba(w=64, h=40, cx=32, cy=20, r=9)
+    ramp = np.tile(np.linspace(0.0, 0.008, 64, dtype=np.float32), (40, 1))
+    sim = inkplay.Simulation(64, 40, paper_dir=str(tmp), stepsPerFrame=4, epsilonS=0.001)
+    sim.deposit(frame, maps={"epsilonS": ramp, "waterAmount": np.full((40, 64), 2.5, np.float32)})
+    sim.step()
+    direction = sim.aov("direction")
+    assert np.array_equal(direction[..., 1], ramp)  # lambda, epsilonS, epsilonB
+    assert np.all(direction[..., 0] == np.float32(0.5))
+    # A constant map at the plain value: the plain parameter's bits.
+    a = inkplay.Simulation(64, 40, paper_dir=str(tmp), stepsPerFrame=6)
+    b = inkplay.Simulation(64, 40, paper_dir=str(tmp), stepsPerFrame=6)
+    a.deposit(frame)
+    b.deposit(frame, maps={"lambda": np.full((40, 64), 0.5, np.float32)})
+    a.step(), b.step()
+    assert np.array_equal(a.render(), b.render())
+    with pytest.raises(inkplay.Error, match="'omega' takes no map; those that do: .*waterAmount"):
+        sim.deposit(frame, maps={"omega": ramp})
+    with pytest.raises(inkplay.Error, match=r"epsilonS must be an array of shape \(40, 64\)"):
+        sim.deposit(frame, maps={"epsilonS": ramp[:, :10]})
+    bad = ramp.copy()
+    bad[3, 5] = 0.5
+    with pytest.raises(inkplay.Error, match=r"epsilonS at \(5, 3\) is 0.5, outside \[0, 0.1\]"):
+        sim.deposit(frame, maps={"epsilonS": bad})
