@@ -58,3 +58,11 @@ blender -b -P tests/blender/scene.py -- "$work/shot" --frames 24 --size 320x180 
 last accumulate "$work/shot/shot.#.exr" --set stepsPerFrame=10 --set motionVectors=blender
 last follow "$work/shot/shot.#.exr" --set stepsPerFrame=10 --set motionVectors=blender --set temporal=follow
 scripts/preview.sh docs/images/moving-shot.png "$work/accumulate.exr" "$work/follow.exr"
+
+# Directing the look (README "Directing the look"): one frame of the same scene, its
+# Cryptomatte as Blender wrote it; left at the defaults, right the sphere given much
+# water and the cylinder little (object lines, blended by the Cryptomatte's coverage).
+blender -b -P tests/blender/scene.py -- "$work/still" --frames 1 --size 320x180 > "$work/blender-still.log" 2>&1
+last plain "$work/still/shot.#.exr" --set stepsPerFrame=400
+last directed "$work/still/shot.#.exr" --set stepsPerFrame=400 --set "object waterAmount=hero_sphere,6,prop_cylinder,0.6"
+scripts/preview.sh docs/images/directed.png "$work/plain.exr" "$work/directed.exr"

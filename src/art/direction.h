@@ -54,6 +54,9 @@ struct Direction {
     std::vector<std::string> params() const;
     /// The channels read, each once (input frames' first).
     std::vector<ChannelRef> channels() const;
+    /// Memory a shot directed so holds per site: each directed parameter's plane in the
+    /// simulation and in the frame read ahead, each channel read.
+    size_t bytes_per_site() const { return (2 * params().size() + channels().size()) * sizeof(float); }
     /// One line per map and per override, for --check and the start-up report.
     std::vector<std::string> describe() const;
 };
