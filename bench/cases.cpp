@@ -332,7 +332,11 @@ std::vector<Result> direction_cases(int w, int h, int threads, bool quick)
     for (int round = 0; round < (quick ? 1 : 3); ++round) {
         sim.direct({});
         plain = std::min(plain, time_per_step([&] { sim.step(); }, 2, quick ? 1 : 3));
-        sim.direct({ramp(0.5f * p.lambda, p.lambda), ramp(0.f, 2.f * p.epsilon_s), ramp(0.f, 2.f * p.epsilon_b)});
+        sim::SitePlanes three;
+        three.lambda = ramp(0.5f * p.lambda, p.lambda);
+        three.epsilon_s = ramp(0.f, 2.f * p.epsilon_s);
+        three.epsilon_b = ramp(0.f, 2.f * p.epsilon_b);
+        sim.direct(std::move(three));
         mapped = std::min(mapped, time_per_step([&] { sim.step(); }, 2, quick ? 1 : 3));
     }
     const size_t bytes = sim::bytes_per_site_step({}, !g_reference, g_tile_height);

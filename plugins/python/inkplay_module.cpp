@@ -376,8 +376,8 @@ PYBIND11_MODULE(inkplay, m)
              "an OpenImageIO.ImageBuf (its space from `colorspace` or the config's file rules, its alpha as OIIO "
              "says). Alpha, water and glue follow the thesis' rules. `velocity`, a (height, width, 2) array in "
              "sites per step (y down), is imposed where the frame deposits, as a velocity layer is. `maps`, "
-             "{parameter: (height, width) array}, gives parameters per site (art direction: waterAmount, glueAmount, "
-             "lambda, epsilonS, epsilonB), in the parameter's units, for this frame and the steps after it.")
+             "{parameter: (height, width) array}, gives parameters per site (art direction: those `inkplay -c` marks "
+             "per site), in the parameter's units, for this frame and the steps after it.")
         .def("deposit_file", &PySimulation::deposit_file, py::arg("path"),
              "Reads and deposits an image file exactly as the CLI does.")
         .def("step", &PySimulation::step, py::arg("steps") = py::none(),

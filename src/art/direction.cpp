@@ -160,6 +160,22 @@ void give(std::map<std::string, image::Plane> values, sim::FramePixels& pixels)
             pixels.site.epsilon_s = std::move(plane);
         else if (name == "epsilonB")
             pixels.site.epsilon_b = std::move(plane);
+        else if (name == "eta")
+            pixels.site.eta = std::move(plane);
+        else if (name == "mu")
+            pixels.site.mu = std::move(plane);
+        else if (name == "xi")
+            pixels.site.xi = std::move(plane);
+        else if (name == "omega")
+            pixels.site.omega = std::move(plane);
+        else if (name.size() == 2 && name[0] == 'k' && name[1] >= '1' && name[1] <= '5')
+            pixels.site.k[name[1] - '1'] = std::move(plane);
+        else if (name == "q1")
+            pixels.site.q1 = std::move(plane);
+        else if (name == "gamma")
+            pixels.site.gamma = std::move(plane);
+        else if (name == "varsigma")
+            pixels.site.varsigma = std::move(plane);
         else {
             std::vector<std::string> names;
             for (const config::ParamDef* def : config::mappable_params())

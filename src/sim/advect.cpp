@@ -99,7 +99,9 @@ void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile)
             // pigment its water brings (the dark rim), not a concentration that grows
             // by itself.
             const float speed = std::sqrt(ux[x] * ux[x] + uy[x] * uy[x]);
-            const float hinder = lerpf(1.f, p.gamma, smoothstep(0.f, p.varsigma, speed));
+            const float gamma = at_site(site_row(p.gamma_at, y), p.gamma, x);  // (art direction)
+            const float varsigma = at_site(site_row(p.varsigma_at, y), p.varsigma, x);
+            const float hinder = lerpf(1.f, gamma, smoothstep(0.f, varsigma, speed));
             const float water = rho[x] + st.evaporated.row(y)[x];
             const float kept = std::min(water, rho_prev[x]) / water, gained = std::max(water - rho_prev[x], 0.f) / water;
             const BackTrace trace = back_trace(st, bx, by);

@@ -22,6 +22,10 @@ void blocking(State& st, const InkParams& p, Tile tile)
         const float* g = st.pf[glue].row(y);
         float* kappa = st.kappa.row(y);
         std::uint8_t* pinned = st.pinned.row(y);
+        const float* k_rows[5];  // (art direction: a weight per site where directed)
+        for (int i = 0; i < 5; ++i)
+            k_rows[i] = site_row(p.k_at[i], y);
+        const float* q1_row = site_row(p.q1_at, y);
         for (int x = tile.x0; x < tile.x1; ++x) {
             bool pin = false;
             if (!(rho[x] > 0.f)) {
@@ -34,7 +38,7 @@ void blocking(State& st, const InkParams& p, Tile tile)
                     if (rho_at(x, y, i, nx, ny) > 0.f)
                         arriving_glue = std::max(arriving_glue, st.pf[glue].row(ny)[nx]);
                 }
-                const float sigma = p.q[0] + p.q[1] * h[x]
+                const float sigma = at_site(q1_row, p.q[0], x) + p.q[1] * h[x]
                                     + p.q[2] * lerpf(G[x], P[x], smoothstep(0.f, p.theta, arriving_glue));
                 pin = true;
                 for (int i = 1; i < d2q9::q && pin; ++i) {
@@ -44,8 +48,10 @@ void blocking(State& st, const InkParams& p, Tile tile)
             }
             pinned[x] = pin;
             // Eq. 10; a pinning site blocks all its links (thesis 4.4.6).
-            kappa[x] = pin ? p.pinning_kappa
-                           : p.k[0] + p.k[1] * G[x] + p.k[2] * A[x] + p.k[3] * std::min(g[x], 1.f) + p.k[4] * h[x];
+            float k[5];
+            for (int i = 0; i < 5; ++i)
+                k[i] = at_site(k_rows[i], p.k[i], x);
+            kappa[x] = pin ? p.pinning_kappa : k[0] + k[1] * G[x] + k[2] * A[x] + k[3] * std::min(g[x], 1.f) + k[4] * h[x];
         }
     }
 }

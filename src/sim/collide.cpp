@@ -30,7 +30,8 @@ void collide(State& st, const InkParams& p, Tile tile)
             // negative f that streams on as negative water; the thesis is silent, so
             // relaxation fades to at most 1 as psi does. Sites with rho >= alpha relax
             // with omega exactly, so the viscosity of the wet bulk is unchanged.
-            const float omega = lerpf(std::min(p.omega, 1.f), p.omega, psi);
+            const float wet_omega = at_site(site_row(p.omega_at, y), p.omega, x);  // (art direction)
+            const float omega = lerpf(std::min(wet_omega, 1.f), wet_omega, psi);
             for (int i = 0; i < d2q9::q; ++i)  // eq. 1, BGK
                 st.f[i].row(y)[x] = (1.f - omega) * f[i] + omega * equilibrium(i, rho, rho0_psi, ux, uy);
         }

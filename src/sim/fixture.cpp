@@ -7,12 +7,17 @@ namespace inkplay::sim {
 
 float fixture_rate(float rho_prev, float rho, float glue, float evaporated, const InkParams& p)
 {
+    return fixture_rate(rho_prev, rho, glue, evaporated, p.mu, p.xi, p.eta);
+}
+
+float fixture_rate(float rho_prev, float rho, float glue, float evaporated, float mu, float xi, float eta)
+{
     // MoXi's fixture procedure: the fraction of water that left this step...
     const float loss = std::max(rho_prev - rho, 0.f);
     float F = rho_prev > 0.f ? loss / rho_prev : 0.f;
     // ...settles its pigment, faster in shallow water and with more glue...
-    const float mu_star = clampf(p.mu + p.xi * glue, 0.f, 1.f);
-    F = std::max(F * (1.f - smoothstep(0.f, mu_star, rho)), p.eta);
+    const float mu_star = clampf(mu + xi * glue, 0.f, 1.f);
+    F = std::max(F * (1.f - smoothstep(0.f, mu_star, rho)), eta);
     // ...and a film that lost more water to the air this step than it kept is drying
     // out: the pigment of the excess settles (the suspended concentration, which
     // rises as water evaporates and leaves its pigment, at most doubles in a step).
@@ -32,10 +37,12 @@ void fixture(State& st, const InkParams& p, Tile tile)
         const float* rho_prev = st.rho_prev.row(y);
         const float* evaporated = st.evaporated.row(y);
         float* h = st.h.row(y);
+        const float *mu = site_row(p.mu_at, y), *xi = site_row(p.xi_at, y), *eta = site_row(p.eta_at, y);
         for (int x = tile.x0; x < tile.x1; ++x) {
             if (!(rho_prev[x] > 0.f) && !(rho[x] > 0.f))
                 continue;  // never wet this step: nothing in the flow layer
-            const float F = fixture_rate(rho_prev[x], rho[x], st.pf[st.channels.glue()].row(y)[x], evaporated[x], p);
+            const float F = fixture_rate(rho_prev[x], rho[x], st.pf[st.channels.glue()].row(y)[x], evaporated[x],
+                                         at_site(mu, p.mu, x), at_site(xi, p.xi, x), at_site(eta, p.eta, x));
             // Pigment is conserved: the water that evaporated here this step left its
             // pigment at the site, so the pigment in play is the advected
             // concentration times the water that is here plus the water that went to

@@ -70,6 +70,8 @@ void fixture(State& st, const InkParams& p, Tile tile);
 /// The fraction of the pigment in play at a site that settles this step (MoXi's
 /// procedure, and the pigment of a drying film).
 float fixture_rate(float rho_prev, float rho, float glue, float evaporated, const InkParams& p);
+/// The same with the rates given (a site's, where art direction gives them per site).
+float fixture_rate(float rho_prev, float rho, float glue, float evaporated, float mu, float xi, float eta);
 
 /// The site x + dx, y + dy: false when it is outside a closed canvas; on a periodic
 /// one (tests, tileable paper) the coordinates wrap.

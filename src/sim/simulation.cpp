@@ -158,7 +158,9 @@ void Simulation::find_active_tiles()
 
 void Simulation::direct(SitePlanes planes)
 {
-    for (const std::optional<Plane>* p : {&planes.lambda, &planes.epsilon_s, &planes.epsilon_b})
+    for (const std::optional<Plane>* p :
+         {&planes.lambda, &planes.epsilon_s, &planes.epsilon_b, &planes.eta, &planes.mu, &planes.xi, &planes.omega, &planes.k[0],
+          &planes.k[1], &planes.k[2], &planes.k[3], &planes.k[4], &planes.q1, &planes.gamma, &planes.varsigma})
         if (*p && ((*p)->width() != m_state.width() || (*p)->height() != m_state.height()))
             throw Error(ErrorKind::internal, "a directed parameter's plane differs in size from the simulation");
     sim::direct(m_params, std::move(planes));

@@ -102,16 +102,55 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
             planes.lambda = image::Plane(71, 53);
             planes.epsilon_s = image::Plane(71, 53);
             planes.epsilon_b = image::Plane(71, 53);
+            planes.mu = image::Plane(71, 53);
+            planes.xi = image::Plane(71, 53);
+            planes.eta = image::Plane(71, 53);
+            planes.omega = image::Plane(71, 53);
+            planes.k[1] = image::Plane(71, 53);
+            planes.k[3] = image::Plane(71, 53);
+            planes.q1 = image::Plane(71, 53);
+            planes.gamma = image::Plane(71, 53);
             for (int y = 0; y < 53; ++y)
                 for (int x = 0; x < 71; ++x) {  // ramps across and down, a different one each time
                     const float t = float(x) / 70.f, u = float(y) / 52.f;
                     planes.lambda->at(x, y) = 0.3f + 0.7f * (step ? u : t);
                     planes.epsilon_s->at(x, y) = 0.008f * (step ? t : u);
                     planes.epsilon_b->at(x, y) = 0.05f * t * u;
+                    planes.mu->at(x, y) = 0.05f + 0.3f * u;
+                    planes.xi->at(x, y) = 2.f * t;
+                    planes.eta->at(x, y) = 0.01f * t * (1.f - u);
+                    planes.omega->at(x, y) = 0.6f + 1.2f * t;
+                    planes.k[1]->at(x, y) = 0.6f * u;
+                    planes.k[3]->at(x, y) = 0.1f + 0.5f * t;
+                    planes.q1->at(x, y) = 0.05f + 0.3f * t * u;
+                    planes.gamma->at(x, y) = 0.9f * u;
                 }
             s.direct(std::move(planes));
             s.deposit(disc_stamp(71, 53, step ? 40.f : 28.f, 26, 12, 2.5f));
         });
+    }
+    SUBCASE("directed: one of the fixture's rates and one of the hindrance's alone, three pigments and two")
+    {
+        for (int pigments : {3, 2}) {
+            const sim::Channels channels{pigments};
+            check_scene(
+                defaults, 60, 44, 100,
+                [&](sim::Simulation& s, int step) {
+                    if (step != 0)
+                        return;
+                    sim::SitePlanes planes;
+                    planes.eta = image::Plane(60, 44);
+                    planes.varsigma = image::Plane(60, 44);
+                    for (int y = 0; y < 44; ++y)
+                        for (int x = 0; x < 60; ++x) {
+                            planes.eta->at(x, y) = 0.02f * float(x) / 59.f;
+                            planes.varsigma->at(x, y) = 0.002f + 0.05f * float(y) / 43.f;
+                        }
+                    s.direct(std::move(planes));
+                    s.deposit(disc_stamp_with(channels, 60, 44, 30, 22, 11, 2.5f));
+                },
+                false, channels);
+        }
     }
     SUBCASE("fast evaporation, over-relaxed, much glue: sites run dry and fix")
     {

@@ -153,6 +153,18 @@ template <typename Corner>
 /// `rho_rows`, if given: rho of rows y-1, y, y+1 indexed by x, for x0-1 <= x <= x0+n,
 /// 0 outside the canvas (outside counts as dry, as in the plain trace); then the
 /// block must be local (else t.local is false and nothing else is filled in).
+/// The hindrance's gamma and varsigma at row y from x0 where a shot directs them (art
+/// direction: its plane's row or the row of its value), for trace_site.
+struct HindranceRows {
+    const float *gamma, *varsigma;
+    HindranceRows(const State& st, const InkParams& p, int y, int x0)
+    {
+        gamma = (p.gamma_at ? p.gamma_at->row(y) : p.hindrance_rows) + x0;
+        varsigma = (p.varsigma_at ? p.varsigma_at->row(y) : p.hindrance_rows + st.width()) + x0;
+    }
+};
+
+template <bool Directed>
 [[gnu::always_inline]] inline void trace_block(const State& st, const InkParams& p, int y, int x0, int n,
                                                Traces& t, const float* const* rho_rows = nullptr)
 {
@@ -163,10 +175,17 @@ template <typename Corner>
     const float* ux = st.ux.row(y) + x0;
     const float* uy = st.uy.row(y) + x0;
     const float back = p.pf_back_distribution, gamma = p.gamma, varsigma = p.varsigma;
+    const float* gamma_row = nullptr;
+    const float* varsigma_row = nullptr;
+    if constexpr (Directed) {
+        const HindranceRows rows(st, p, y, x0);
+        gamma_row = rows.gamma, varsigma_row = rows.varsigma;
+    }
     int far = 0, newly_wet = 0;
 #pragma GCC ivdep
     for (int j = 0; j < n; ++j) {
-        const SiteTrace s = trace_site(x0 + j, y, ux[j], uy[j], rho[j], rho_prev[j], evaporated[j], back, gamma, varsigma);
+        const SiteTrace s = trace_site(x0 + j, y, ux[j], uy[j], rho[j], rho_prev[j], evaporated[j], back,
+                                       Directed ? gamma_row[j] : gamma, Directed ? varsigma_row[j] : varsigma);
         t.hinder[j] = s.hinder;
         t.kept[j] = s.kept;
         t.gained[j] = s.gained;
@@ -298,7 +317,10 @@ void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile)
     for (int y = tile.y0; y < tile.y1; ++y) {
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
             const int n = std::min(kBlock, tile.x1 - b0);
-            trace_block(st, p, y, b0, n, t);
+            if (p.hindrance_rows)
+                trace_block<true>(st, p, y, b0, n, t);
+            else
+                trace_block<false>(st, p, y, b0, n, t);
             for (int c = 0; c < nc; ++c) {
                 const Plane& pf = st.pf[c];
                 const float* own_row = pf.row(y) + b0;
@@ -381,7 +403,7 @@ private:
 /// block in one loop, for NC constituents known when compiling: a site's trace and
 /// weights stay in registers for all of its constituents instead of going through
 /// Traces between passes. Fills in t.mode, t.newly_wet and t.local only.
-template <int NC>
+template <int NC, bool Directed>
 [[gnu::always_inline]] inline void advect_block(const State& st, const InkParams& p, int y, int x0, int n,
                                                 const OldWindow& old, float* const* out, Traces& t)
 {
@@ -391,6 +413,12 @@ template <int NC>
     const float* ux = st.ux.row(y) + x0;
     const float* uy = st.uy.row(y) + x0;
     const float back = p.pf_back_distribution, gamma = p.gamma, varsigma = p.varsigma;
+    const float* gamma_row = nullptr;
+    const float* varsigma_row = nullptr;
+    if constexpr (Directed) {
+        const HindranceRows rows(st, p, y, x0);
+        gamma_row = rows.gamma, varsigma_row = rows.varsigma;
+    }
     const Window rho_window{{old.row(-1, NC) + x0, old.row(0, NC) + x0, old.row(1, NC) + x0}};
     Window pigment[NC];
     float* result[NC];
@@ -401,7 +429,8 @@ template <int NC>
     int far = 0, newly_wet = 0;
 #pragma GCC ivdep
     for (int j = 0; j < n; ++j) {
-        const SiteTrace s = trace_site(x0 + j, y, ux[j], uy[j], rho[j], rho_prev[j], evaporated[j], back, gamma, varsigma);
+        const SiteTrace s = trace_site(x0 + j, y, ux[j], uy[j], rho[j], rho_prev[j], evaporated[j], back,
+                                       Directed ? gamma_row[j] : gamma, Directed ? varsigma_row[j] : varsigma);
         far |= s.far;
         newly_wet |= s.mode == kNewlyWet;
         t.mode[j] = s.mode;
@@ -460,10 +489,16 @@ void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, 
                 if (nc == kDefaultConstituents) {
                     for (int c = 0; c < nc; ++c)
                         out[c] = result(y, c);
-                    advect_block<kDefaultConstituents>(st, p, y, b0, n, old, out.data(), t);
+                    if (p.hindrance_rows)
+                        advect_block<kDefaultConstituents, true>(st, p, y, b0, n, old, out.data(), t);
+                    else
+                        advect_block<kDefaultConstituents, false>(st, p, y, b0, n, old, out.data(), t);
                 } else {
                     const float* rho_rows[3] = {old.row(-1, nc), old.row(0, nc), old.row(1, nc)};
-                    trace_block(st, p, y, b0, n, t, rho_rows);
+                    if (p.hindrance_rows)
+                        trace_block<true>(st, p, y, b0, n, t, rho_rows);
+                    else
+                        trace_block<false>(st, p, y, b0, n, t, rho_rows);
                     for (int c = 0; c < nc && t.local; ++c) {
                         const Window w{{old.row(-1, c) + b0, old.row(0, c) + b0, old.row(1, c) + b0}};
                         blend_block(t, w.rows[1], result(y, c) + b0, n,

@@ -20,12 +20,20 @@ template <typename F> [[gnu::always_inline]] inline void each_neighbour(F&& f)
 /// sim::blocking for the sites x0 <= x < x1 of an interior row (its eight neighbours
 /// all on the canvas, no wrap): every site computed as if dry, kept by a select, the
 /// neighbours' rows read at +-1 offsets.
+/// Directed: k1 .. k5 and q1 per site (art direction), each from its plane's row or
+/// from the row of its value (InkParams::blocking_rows).
+template <bool Directed>
 [[gnu::always_inline]] inline void blocking_row(State& st, const InkParams& p, int y, int x0, int x1)
 {
     const int glue = st.channels.glue();
     const float sqrt2 = 1.41421356f;
     const float q0 = p.q[0], q1 = p.q[1], q2 = p.q[2], theta = p.theta, pinning_kappa = p.pinning_kappa;
     const float k0 = p.k[0], k1 = p.k[1], k2 = p.k[2], k3 = p.k[3], k4 = p.k[4];
+    const float* w[6] = {};  // k1 .. k5, q1 at this row
+    for (int i = 0; Directed && i < 6; ++i) {
+        const Plane* plane = i < 5 ? p.k_at[i] : p.q1_at;
+        w[i] = plane ? plane->row(y) : p.blocking_rows + size_t(i) * size_t(st.width());
+    }
     const float* rho_above = st.rho.row(y - 1);
     const float* rho = st.rho.row(y);
     const float* rho_below = st.rho.row(y + 1);
@@ -38,6 +46,13 @@ template <typename F> [[gnu::always_inline]] inline void each_neighbour(F&& f)
     const float* h = st.h.row(y);
     float* kappa = st.kappa.row(y);
     std::uint8_t* pinned = st.pinned.row(y);
+    auto open_kappa = [&](int x, float g_here, float h_here) __attribute__((always_inline)) {
+        if constexpr (Directed)
+            return w[0][x] + w[1][x] * G[x] + w[2][x] * A[x] + w[3][x] * std::min(g_here, 1.f) +
+                   w[4][x] * h_here;
+        else
+            return k0 + k1 * G[x] + k2 * A[x] + k3 * std::min(g_here, 1.f) + k4 * h_here;
+    };
     // Only a dry site can pin: where the whole row segment is wet (the body of a
     // stroke) eq. 10's kappa is all there is to compute.
     int dry = 0;
@@ -47,7 +62,7 @@ template <typename F> [[gnu::always_inline]] inline void each_neighbour(F&& f)
 #pragma GCC ivdep
         for (int x = x0; x < x1; ++x) {
             pinned[x] = 0;
-            kappa[x] = k0 + k1 * G[x] + k2 * A[x] + k3 * std::min(g[x], 1.f) + k4 * h[x];
+            kappa[x] = open_kappa(x, g[x], h[x]);
         }
         return;
     }
@@ -65,7 +80,7 @@ template <typename F> [[gnu::always_inline]] inline void each_neighbour(F&& f)
             arriving_glue = select(wet, std::max(arriving_glue, at(i, glue_above, g, glue_below)), arriving_glue);
         });
         const float ramp = smoothstep_from_zero(theta, arriving_glue);
-        const float sigma = q0 + q1 * h[x] + q2 * lerpf(G[x], P[x], ramp);
+        const float sigma = (Directed ? w[5][x] : q0) + q1 * h[x] + q2 * lerpf(G[x], P[x], ramp);
         int below = 1;
         each_neighbour([&](auto i) __attribute__((always_inline)) {
             const float limit = i <= 4 ? sigma : sqrt2 * sigma;
@@ -73,7 +88,7 @@ template <typename F> [[gnu::always_inline]] inline void each_neighbour(F&& f)
         });
         const int pin = below & !(rho[x] > 0.f);
         pinned[x] = std::uint8_t(pin);
-        const float open = k0 + k1 * G[x] + k2 * A[x] + k3 * std::min(g[x], 1.f) + k4 * h[x];
+        const float open = open_kappa(x, g[x], h[x]);
         kappa[x] = select(pin != 0, pinning_kappa, open);
     }
 }
@@ -89,7 +104,10 @@ void blocking(State& st, const InkParams& p, Tile tile)
         const int x0 = interior_row ? std::max(tile.x0, 1) : tile.x1;
         const int x1 = interior_row ? std::min(tile.x1, width - 1) : tile.x1;
         if (x0 < x1) {
-            blocking_row(st, p, y, x0, x1);
+            if (p.blocking_rows)
+                blocking_row<true>(st, p, y, x0, x1);
+            else
+                blocking_row<false>(st, p, y, x0, x1);
             // The canvas edge (or a periodic seam): the plain phase, site by site.
             if (tile.x0 < x0)
                 sim::blocking(st, p, Tile{tile.x0, x0, y, y + 1});

@@ -12,9 +12,12 @@ namespace {
 /// One row segment; the nine directions unrolled by the fold expressions (the sums
 /// keep sim::collide's order, i = 0 .. 8, without their zero terms: lattice_terms.h)
 /// so that the site loop has no inner loop.
-template <int... I>
-[[gnu::always_inline]] inline void collide_row(float* const* rows, const float* rho_row, int x0, int x1, float rho0, float alpha, float omega_dry,
-                 float omega_wet, std::integer_sequence<int, I...>)
+/// Directed: omega per site from `omega_row` (art direction), its dry end min(omega, 1)
+/// as sim::collide has it.
+template <bool Directed, int... I>
+[[gnu::always_inline]] inline void collide_row(float* const* rows, const float* rho_row, int x0, int x1, float rho0,
+                                               float alpha, float omega_dry, float omega_wet, const float* omega_row,
+                                               std::integer_sequence<int, I...>)
 {
     const float limit = kMaxLatticeSpeed;
     float* const f[d2q9::q] = {rows[I]...};  // locals: the loop need not reload them
@@ -28,7 +31,9 @@ template <int... I>
         clamp_speed_branch_free(ux, uy, limit);
         const float psi = smoothstep_from_zero(alpha, rho);
         const float rho0_psi = rho0 * psi;
-        const float omega = lerpf(omega_dry, omega_wet, psi);
+        const float wet_end = Directed ? omega_row[x] : omega_wet;
+        const float dry_end = Directed ? std::min(wet_end, 1.f) : omega_dry;
+        const float omega = lerpf(dry_end, wet_end, psi);
         const bool wet = rho > 0.f;
         const float relaxed[d2q9::q] = {
             ((1.f - omega) * fi[I] + omega * equilibrium<I>(rho, rho0_psi, ux, uy))...};
@@ -45,8 +50,12 @@ void collide(State& st, const InkParams& p, Tile tile)
         float* f[d2q9::q];
         for (int i = 0; i < d2q9::q; ++i)
             f[i] = st.f[i].row(y);
-        collide_row(f, st.rho.row(y), tile.x0, tile.x1, p.rho0, p.alpha, std::min(p.omega, 1.f), p.omega,
-                    std::make_integer_sequence<int, d2q9::q>());
+        if (p.omega_at)
+            collide_row<true>(f, st.rho.row(y), tile.x0, tile.x1, p.rho0, p.alpha, 0.f, 0.f, p.omega_at->row(y),
+                              std::make_integer_sequence<int, d2q9::q>());
+        else
+            collide_row<false>(f, st.rho.row(y), tile.x0, tile.x1, p.rho0, p.alpha, std::min(p.omega, 1.f), p.omega,
+                               nullptr, std::make_integer_sequence<int, d2q9::q>());
     }
 }
 

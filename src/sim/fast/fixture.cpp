@@ -54,12 +54,16 @@ namespace {
 }
 
 /// fixture_row for the default ink's constituents: one loop, each site's rate and
-/// settled amount in registers.
+/// settled amount in registers; Directed: the rates from their planes (art direction).
+template <bool Directed>
 [[gnu::always_inline]] inline void fixture_sites(State& st, const InkParams& p, int y, int x0, int x1,
                                                  const float* const* flow_in, float* const* flow_out)
 {
     constexpr int NC = kDefaultConstituents, glue = Channels{}.glue(), alpha = Channels{}.alpha();
     const float mu = p.mu, xi = p.xi, eta = p.eta;
+    const float* mu_row = Directed ? p.mu_at->row(y) : nullptr;
+    const float* xi_row = Directed ? p.xi_at->row(y) : nullptr;
+    const float* eta_row = Directed ? p.eta_at->row(y) : nullptr;
     const float* rho = st.rho.row(y);
     const float* rho_prev = st.rho_prev.row(y);
     const float* evaporated = st.evaporated.row(y);
@@ -76,7 +80,9 @@ namespace {
 #pragma GCC ivdep
     for (int x = x0; x < x1; ++x) {
         int active;
-        const float rate = site_rate(rho[x], rho_prev[x], in[glue][x], evaporated[x], mu, xi, eta, active);
+        const float rate = Directed ? site_rate(rho[x], rho_prev[x], in[glue][x], evaporated[x], mu_row[x],
+                                                xi_row[x], eta_row[x], active)
+                                    : site_rate(rho[x], rho_prev[x], in[glue][x], evaporated[x], mu, xi, eta, active);
         const bool on = active != 0;
         const float water = rho[x] + evaporated[x];
         const float keep = suspended_share(rate, water, rho[x]);
@@ -109,12 +115,20 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
                 std::copy(flow_in[c] + x0, flow_in[c] + x1, flow_out[c] + x0);
         return;
     }
-    if (nc == kDefaultConstituents) {
-        fixture_sites(st, p, y, x0, x1, flow_in, flow_out);
+    const bool directed = p.mu_at || p.xi_at || p.eta_at;
+    if (nc == kDefaultConstituents && directed && p.mu_at && p.xi_at && p.eta_at) {
+        fixture_sites<true>(st, p, y, x0, x1, flow_in, flow_out);
         return;
     }
+    if (nc == kDefaultConstituents && !directed) {
+        fixture_sites<false>(st, p, y, x0, x1, flow_in, flow_out);
+        return;
+    }
+    // (other constituent counts, or some of the rates directed: the rates per site
+    // read where they are directed)
     const int alpha = st.channels.alpha();
     const float mu = p.mu, xi = p.xi, eta = p.eta;
+    const float *mu_row = site_row(p.mu_at, y), *xi_row = site_row(p.xi_at, y), *eta_row = site_row(p.eta_at, y);
     constexpr int kBlock = 256;
     float rate[kBlock], fixed[kBlock], water[kBlock], keep[kBlock];
     int active[kBlock];  // 0 or 1: an int array vectorises where bool does not
@@ -124,10 +138,22 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
     float* trim = st.rho_trim.row(y);
     for (int b0 = x0; b0 < x1; b0 += kBlock) {
         const int n = std::min(kBlock, x1 - b0);
+        if (directed) {
+            for (int j = 0; j < n; ++j) {
+                const int x = b0 + j;
+                rate[j] = site_rate(rho[x], rho_prev[x], g[x], evaporated[x], at_site(mu_row, mu, x),
+                                    at_site(xi_row, xi, x), at_site(eta_row, eta, x), active[j]);
+            }
+        } else {
+#pragma GCC ivdep
+            for (int j = 0; j < n; ++j) {
+                const int x = b0 + j;
+                rate[j] = site_rate(rho[x], rho_prev[x], g[x], evaporated[x], mu, xi, eta, active[j]);
+            }
+        }
 #pragma GCC ivdep
         for (int j = 0; j < n; ++j) {
             const int x = b0 + j;
-            rate[j] = site_rate(rho[x], rho_prev[x], g[x], evaporated[x], mu, xi, eta, active[j]);
             water[j] = rho[x] + evaporated[x];
             keep[j] = suspended_share(rate[j], water[j], rho[x]);
             fixed[j] = 0.f;
