@@ -129,6 +129,17 @@ void apply_line(const std::string& key, const std::vector<std::string>& values, 
                 ParamSet& params, std::vector<Diagnostic>& errors, const std::string& origin)
 {
     const ParamDef* def = find_param(key);
+    const std::string k = normalize_key(key);
+    for (const char* kind : {"map", "object", "matte"})  // art direction of a parameter the model takes whole
+        if (!def && k.rfind(kind, 0) == 0 && k.size() > std::strlen(kind))
+            if (const ParamDef* target = find_param(k.substr(std::strlen(kind)))) {
+                std::string names;
+                for (const ParamDef* m : mappable_params())
+                    names += (names.empty() ? "" : ", ") + m->name;
+                errors.push_back({where, key, format("{} takes no value per site (no map, object or matte); those "
+                                                     "that do: {}", target->name, names)});
+                return;
+            }
     if (!def) {
         // (a name of more than 64 characters is no typo of ours: no suggestion, which
         // would cost the edit distance of the whole key to every name)

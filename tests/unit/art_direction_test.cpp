@@ -178,7 +178,7 @@ TEST_CASE("map_lines_name_the_parameter_the_channel_and_the_limits_and_are_check
     CHECK(d.channels().size() == 3);  // ctrl.R, Z, alpha2.A
 
     for (auto [line, message] : std::vector<std::pair<std::string, std::string>>{
-             {"map omega, ctrl.R, 1, 1.5", "unknown"},
+             {"map speedScale, ctrl.R, 1, 1.5", "speedScale takes no value per site"},
              {"map waterAmount, ctrl.R, 0.5, 40", "hi 40: 40 is outside [0, 10]"},
              {"map waterAmount, ctrl.R, 0.5", "expected a channel, lo and hi"},
              {"map waterAmount, ctrl.#.exr:, 0.5, 4", "is not a channel"},
