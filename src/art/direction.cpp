@@ -150,39 +150,20 @@ std::map<std::string, image::Plane> resolve(const Direction& direction, const co
 void give(std::map<std::string, image::Plane> values, sim::FramePixels& pixels)
 {
     for (auto& [name, plane] : values) {
-        if (name == "waterAmount")
-            pixels.water_amount = std::move(plane);
-        else if (name == "glueAmount")
-            pixels.glue_amount = std::move(plane);
-        else if (name == "lambda")
-            pixels.site.lambda = std::move(plane);
-        else if (name == "epsilonS")
-            pixels.site.epsilon_s = std::move(plane);
-        else if (name == "epsilonB")
-            pixels.site.epsilon_b = std::move(plane);
-        else if (name == "eta")
-            pixels.site.eta = std::move(plane);
-        else if (name == "mu")
-            pixels.site.mu = std::move(plane);
-        else if (name == "xi")
-            pixels.site.xi = std::move(plane);
-        else if (name == "omega")
-            pixels.site.omega = std::move(plane);
-        else if (name.size() == 2 && name[0] == 'k' && name[1] >= '1' && name[1] <= '5')
-            pixels.site.k[name[1] - '1'] = std::move(plane);
-        else if (name == "q1")
-            pixels.site.q1 = std::move(plane);
-        else if (name == "gamma")
-            pixels.site.gamma = std::move(plane);
-        else if (name == "varsigma")
-            pixels.site.varsigma = std::move(plane);
-        else {
+        std::optional<image::Plane>* slot = name == "waterAmount" ? &pixels.water_amount
+                                            : name == "glueAmount" ? &pixels.glue_amount
+                                                                   : nullptr;
+        for (const sim::SiteParam& s : sim::site_params())
+            if (!slot && name == s.name)
+                slot = &s.plane(pixels.site);
+        if (!slot) {
             std::vector<std::string> names;
             for (const config::ParamDef* def : config::mappable_params())
                 names.push_back(def->name);
             throw Error(ErrorKind::usage, format("'{}' takes no value per site; those that do: {}", name,
                                                  OIIO::Strutil::join(names, ", ")));
         }
+        *slot = std::move(plane);
     }
 }
 

@@ -6,36 +6,11 @@
 
 #include "sim/planes.h"
 
-#include <algorithm>
 #include <memory>
-#include <optional>
-#include <vector>
 
 namespace inkplay::sim {
 
-/// Art direction (docs/art-direction.md): the parameters the model takes per site,
-/// each a plane of its value where a shot directs it (a map, per-object values), else
-/// empty. Only what a shot directs is allocated and read.
-struct SitePlanes {
-    std::optional<Plane> lambda, epsilon_s, epsilon_b;
-    std::optional<Plane> eta, mu, xi;  ///< the fixture's rates (MoXi)
-    std::optional<Plane> omega;        ///< the relaxation, within its stable range (0, 2)
-    std::optional<Plane> k[5];         ///< the blocking weights k1 .. k5 (thesis eq. 10)
-    std::optional<Plane> q1;           ///< the pinning threshold's base (thesis eq. 13)
-    std::optional<Plane> gamma, varsigma;  ///< MoXi's hindrance
-    bool hindrance_directed() const { return gamma || varsigma; }
-    bool blocking_directed() const { return k[0] || k[1] || k[2] || k[3] || k[4] || q1; }
-    bool empty() const
-    {
-        return !lambda && !epsilon_s && !epsilon_b && !eta && !mu && !xi && !omega && !blocking_directed() &&
-               !hindrance_directed();
-    }
-    /// Where some of blocking's are directed, one row of each of the others' values:
-    /// the directed kernel reads every one of them per site, the undirected ones from
-    /// this row (in the cache) instead of a plane (made by direct()).
-    std::vector<float> blocking_rows;
-    std::vector<float> hindrance_rows;  ///< the same for gamma, varsigma
-};
+struct SitePlanes;
 
 struct InkParams {
     // Flow (thesis eq. 1-4, 11-12)
@@ -86,42 +61,6 @@ struct InkParams {
     const float* hindrance_rows = nullptr;  ///< SitePlanes::hindrance_rows: gamma, varsigma
     std::shared_ptr<const SitePlanes> site;
 };
-
-/// `p` with `planes` as its per-site values (an empty SitePlanes: none).
-inline void direct(InkParams& p, SitePlanes planes)
-{
-    if (planes.blocking_directed()) {
-        int width = 0;
-        for (const auto* d : {&planes.k[0], &planes.k[1], &planes.k[2], &planes.k[3], &planes.k[4], &planes.q1})
-            if (*d)
-                width = (*d)->width();
-        planes.blocking_rows.assign(6 * size_t(width), 0.f);
-        for (int i = 0; i < 6; ++i)
-            std::fill(planes.blocking_rows.begin() + long(i) * width, planes.blocking_rows.begin() + long(i + 1) * width,
-                      i < 5 ? p.k[i] : p.q[0]);
-    }
-    if (planes.hindrance_directed()) {
-        const int width = (planes.gamma ? *planes.gamma : *planes.varsigma).width();
-        planes.hindrance_rows.assign(2 * size_t(width), p.gamma);
-        std::fill(planes.hindrance_rows.begin() + width, planes.hindrance_rows.end(), p.varsigma);
-    }
-    auto owner = std::make_shared<const SitePlanes>(std::move(planes));
-    p.lambda_at = owner->lambda ? &*owner->lambda : nullptr;
-    p.epsilon_s_at = owner->epsilon_s ? &*owner->epsilon_s : nullptr;
-    p.epsilon_b_at = owner->epsilon_b ? &*owner->epsilon_b : nullptr;
-    p.eta_at = owner->eta ? &*owner->eta : nullptr;
-    p.mu_at = owner->mu ? &*owner->mu : nullptr;
-    p.xi_at = owner->xi ? &*owner->xi : nullptr;
-    p.omega_at = owner->omega ? &*owner->omega : nullptr;
-    for (int i = 0; i < 5; ++i)
-        p.k_at[i] = owner->k[i] ? &*owner->k[i] : nullptr;
-    p.q1_at = owner->q1 ? &*owner->q1 : nullptr;
-    p.blocking_rows = owner->blocking_rows.empty() ? nullptr : owner->blocking_rows.data();
-    p.gamma_at = owner->gamma ? &*owner->gamma : nullptr;
-    p.varsigma_at = owner->varsigma ? &*owner->varsigma : nullptr;
-    p.hindrance_rows = owner->hindrance_rows.empty() ? nullptr : owner->hindrance_rows.data();
-    p.site = owner->empty() ? nullptr : std::move(owner);
-}
 
 /// Row y of a directed parameter's plane, or null where the shot gives one value.
 inline const float* site_row(const Plane* plane, int y) { return plane ? plane->row(y) : nullptr; }

@@ -3,6 +3,7 @@
 #include "common/error.h"
 #include "sim/exp_log.h"
 #include "sim/math.h"
+#include "sim/site_params.h"
 
 #include "sim/planes.h"
 #include "image/vector_clones.h"
@@ -124,23 +125,18 @@ Aov aov(const State& st, const std::string& name, const InkParams* params)
         return {name, {"x", "y"}, {&st.carried->moved_x, &st.carried->moved_y}};
     }
     if (name == "direction") {  // the parameters the model takes per site (art direction)
-        Aov a{name, {"lambda", "epsilonS", "epsilonB", "eta", "mu", "xi", "omega", "k1", "k2", "k3", "k4", "k5", "q1",
-               "gamma", "varsigma"},
-              {}, {}};
-        const InkParams none;
-        const InkParams& p = params ? *params : none;
-        for (auto [plane, value] : {std::pair{p.lambda_at, p.lambda}, {p.epsilon_s_at, p.epsilon_s},
-                                    {p.epsilon_b_at, p.epsilon_b}, {p.eta_at, p.eta}, {p.mu_at, p.mu},
-                                    {p.xi_at, p.xi}, {p.omega_at, p.omega}, {p.k_at[0], p.k[0]},
-                                    {p.k_at[1], p.k[1]}, {p.k_at[2], p.k[2]}, {p.k_at[3], p.k[3]},
-                                    {p.k_at[4], p.k[4]}, {p.q1_at, p.q[0]}, {p.gamma_at, p.gamma},
-                                    {p.varsigma_at, p.varsigma}}) {
+        Aov a{name, {}, {}, {}};
+        InkParams none;
+        InkParams& p = params ? const_cast<InkParams&>(*params) : none;  // (the table's accessors are for both)
+        for (const SiteParam& s : site_params()) {
+            const Plane* plane = s.at(p);
             if (!plane) {
                 auto constant = std::make_shared<Plane>(st.width(), st.height(), Plane::Uninitialized{});
-                constant->fill(value);
+                constant->fill(s.value(p));
                 a.owned.push_back(constant);
                 plane = constant.get();
             }
+            a.channels.push_back(s.name);
             a.planes.push_back(plane);
         }
         return a;

@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "sim/fast/kernels.h"
+#include "sim/site_params.h"
 
 #include <cstdio>
 #include <string>
@@ -158,10 +159,8 @@ void Simulation::find_active_tiles()
 
 void Simulation::direct(SitePlanes planes)
 {
-    for (const std::optional<Plane>* p :
-         {&planes.lambda, &planes.epsilon_s, &planes.epsilon_b, &planes.eta, &planes.mu, &planes.xi, &planes.omega, &planes.k[0],
-          &planes.k[1], &planes.k[2], &planes.k[3], &planes.k[4], &planes.q1, &planes.gamma, &planes.varsigma})
-        if (*p && ((*p)->width() != m_state.width() || (*p)->height() != m_state.height()))
+    for (const SiteParam& s : site_params())
+        if (const auto& p = s.plane(planes); p && (p->width() != m_state.width() || p->height() != m_state.height()))
             throw Error(ErrorKind::internal, "a directed parameter's plane differs in size from the simulation");
     sim::direct(m_params, std::move(planes));
 }

@@ -5,7 +5,7 @@
 
 #include "sim/channels.h"
 #include "sim/motion_field.h"
-#include "sim/params.h"
+#include "sim/site_params.h"
 #include "sim/planes.h"
 
 #include <array>

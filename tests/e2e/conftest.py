@@ -1,6 +1,7 @@
 """Shared helpers for the end-to-end tests: they run the real inkplay binary
 (INKPLAY, set by CTest) on image files written here with OpenImageIO."""
 import os
+import shutil
 import subprocess
 
 import numpy as np
@@ -79,3 +80,15 @@ def temp_files(folder):
 @pytest.fixture
 def tmp(tmp_path):
     return tmp_path
+
+
+def render_blender(folder, frames, *args):
+    """tests/blender/scene.py rendered headless into `folder` (shot.0001.exr ...): a
+    real renderer's frames, never files of ours; Blender is installed by
+    scripts/install-deps.sh --test, so a missing one fails the test."""
+    assert shutil.which("blender"), "blender is installed by scripts/install-deps.sh --test"
+    p = subprocess.run(["blender", "-b", "-P", os.path.join(SOURCE, "tests/blender/scene.py"), "--", str(folder),
+                        "--frames", str(frames), *args], capture_output=True, text=True, timeout=600)
+    last = folder / ("shot.%04d.exr" % frames)
+    assert p.returncode == 0 and last.exists(), p.stdout[-2000:] + p.stderr[-2000:]
+    return folder

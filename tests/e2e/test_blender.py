@@ -1,23 +1,15 @@
 """Real Blender output (tests/blender/scene.py, rendered here headless with Cycles on the
 CPU): a multilayer EXR whose colour is ViewLayer.Combined, without chromaticities."""
-import os
-import shutil
-import subprocess
 
 import numpy as np
 import pytest
 
-from conftest import SOURCE, read_image, run, write_image
+from conftest import render_blender, read_image, run, write_image
 
 
 @pytest.fixture(scope="module")
 def blender_shot(tmp_path_factory):
-    assert shutil.which("blender"), "blender is installed by scripts/install-deps.sh --test"
-    out = tmp_path_factory.mktemp("blender")
-    p = subprocess.run(["blender", "-b", "-P", os.path.join(SOURCE, "tests/blender/scene.py"), "--", str(out),
-                        "--frames", "3"], capture_output=True, text=True, timeout=600)
-    assert p.returncode == 0 and (out / "shot.0003.exr").exists(), p.stdout[-2000:] + p.stderr[-2000:]
-    return out
+    return render_blender(tmp_path_factory.mktemp("blender"), 3)
 
 
 def test_a_blender_frame_is_read_from_its_combined_layer_in_linear_rec709(blender_shot, tmp):

@@ -1,16 +1,13 @@
 """Art direction (docs/art-direction.md): parameters per site from maps, Cryptomatte
 objects and mattes, on files a generator here writes by the Cryptomatte 1.1 spec and
 on frames Blender itself rendered (tests/blender/scene.py)."""
-import os
-import shutil
 import struct
-import subprocess
 
 import numpy as np
 import OpenImageIO as oiio
 import pytest
 
-from conftest import SOURCE, disc, read_image, run, write_image
+from conftest import render_blender, disc, read_image, run, write_image
 
 FLOAT = ["--set", "outputDataType=float", "-q"]
 
@@ -270,12 +267,7 @@ def test_directed_shots_give_the_same_bits_for_any_thread_count_and_in_resumed_c
 
 @pytest.fixture(scope="module")
 def blender_shot(tmp_path_factory):
-    assert shutil.which("blender"), "blender is installed by scripts/install-deps.sh --test"
-    out = tmp_path_factory.mktemp("blender_direction")
-    p = subprocess.run(["blender", "-b", "-P", os.path.join(SOURCE, "tests/blender/scene.py"), "--", str(out),
-                        "--frames", "2"], capture_output=True, text=True, timeout=600)
-    assert p.returncode == 0 and (out / "shot.0002.exr").exists(), p.stdout[-2000:] + p.stderr[-2000:]
-    return out
+    return render_blender(tmp_path_factory.mktemp("blender_direction"), 2)
 
 
 def test_blenders_cryptomatte_and_depth_are_decoded_and_used(blender_shot, tmp):

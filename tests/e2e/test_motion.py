@@ -1,14 +1,12 @@
 """Moving shots (temporal follow, docs/model.md "Moving shots"): the paper and its ink
 carried along motion vectors, on synthetic shots with exact vectors and on frames
 Blender itself rendered (tests/blender/scene.py)."""
-import os
 import shutil
-import subprocess
 
 import numpy as np
 import pytest
 
-from conftest import SOURCE, disc, read_image, run, write_image
+from conftest import render_blender, disc, read_image, run, write_image
 
 # Vectors in a layer "mv" as the synthetic shots write them: to the previous frame, y down.
 CUSTOM = ["--set", "motionVectors=custom", "--set", "motionLayer=mv", "--set", "motionX=x", "--set", "motionY=y",
@@ -238,12 +236,7 @@ def test_a_velocity_layer_pushes_the_ink_the_way_it_points(tmp):
 def blender_pan(tmp_path_factory):
     """Six frames: the sphere crosses right 20 px a frame and rises 1.5, the camera pans
     right 2 px a frame; the cylinder stands."""
-    assert shutil.which("blender"), "blender is installed by scripts/install-deps.sh --test"
-    out = tmp_path_factory.mktemp("blender_pan")
-    p = subprocess.run(["blender", "-b", "-P", os.path.join(SOURCE, "tests/blender/scene.py"), "--", str(out),
-                        "--frames", "6", "--pan", "2", "--rise", "1.5"], capture_output=True, text=True, timeout=600)
-    assert p.returncode == 0 and (out / "shot.0006.exr").exists(), p.stdout[-2000:] + p.stderr[-2000:]
-    return out
+    return render_blender(tmp_path_factory.mktemp("blender_pan"), 6, "--pan", "2", "--rise", "1.5")
 
 
 def test_the_blender_preset_reads_cycles_vectors_as_they_move(blender_pan, tmp):
