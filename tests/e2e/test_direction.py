@@ -102,6 +102,11 @@ def test_an_unknown_channel_or_parameter_is_an_error_naming_it(tmp):
     assert rc == 78 and "speedScale takes no value per site" in err, err
     rc, _, err = run(tmp / "c.exr", "-o", tmp / "o.exr", "--map", "waterAmount=ctrl.R:0.5:40")
     assert rc == 78 and "40 is outside [0, 10]" in err, err
+    nan = np.ones((60, 160), np.float32)
+    nan[7, 11] = np.nan
+    write_with(tmp / "nan.exr", band(), {"ctrl.R": nan})
+    rc, _, err = run(tmp / "nan.exr", "-o", tmp / "o.exr", "--map", "waterAmount=ctrl.R:0.5:4")
+    assert rc == 65 and "nan.exr: pixel (11, 7) channel ctrl.R is nan" in err, err  # (the reader refuses it)
 
 
 # --- Cryptomatte, written by the spec ----------------------------------------------
