@@ -51,7 +51,8 @@ void build(OIIO::ArgParse& ap, Options& o)
     ap.arg("--frames").nargs(1).metavar("RANGE").help("frames to run, e.g. 1001-1100 or 1-100x2")
         .action([&](Args a) { o.frames = last(a); });
     ap.arg("--aov").nargs(1).metavar("LIST")
-        .help("extra EXR layers: water,velocity,surface,flow,fixture,glue,kappa,grain,alum,pinning")
+        .help("extra EXR layers: water,velocity,surface,flow,fixture,glue,kappa,grain,alum,pinning,height,"
+              "evaporation,motion,direction")
         .action([&](Args a) { o.aov = last(a); });
     ap.arg("--colorconfig").nargs(1).metavar("FILE").help("OCIO config (default: $OCIO, then the shipped one)")
         .action([&](Args a) { o.colorconfig = last(a); });
