@@ -94,12 +94,9 @@ std::map<std::string, sim::Plane> maps_from_arrays(const py::dict& maps, int wid
     for (const auto& [key, value] : maps) {
         const std::string name = py::str(key).cast<std::string>();
         const config::ParamDef* def = config::find_param(name);
-        if (!def || !def->mappable) {
-            std::string names;
-            for (const config::ParamDef* d : config::mappable_params())
-                names += (names.empty() ? "" : ", ") + d->name;
-            throw Error(ErrorKind::usage, "deposit: maps: '" + name + "' takes no map; those that do: " + names);
-        }
+        if (!def || !def->mappable)
+            throw Error(ErrorKind::usage,
+                        "deposit: maps: '" + name + "' takes no map; those that do: " + config::mappable_names());
         const py::array input = py::array::ensure(value);
         if (input.ndim() != 2 || input.shape(0) != height || input.shape(1) != width)
             throw Error(ErrorKind::usage, "deposit: maps: " + def->name + " must be an array of shape (" +

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 
 namespace inkplay::art {
 
@@ -129,12 +128,10 @@ std::map<std::string, image::Plane> resolve(const Direction& direction, const co
         });
     }
     for (const Override& o : direction.overrides) {
-        image::Plane coverage;
-        if (o.object) {
-            coverage = matte(frame.ranks, ids_for(*frame.cryptomatte, o.name, nullptr));
-        } else {
-            coverage = frame.channels.at({"", o.name});
-        }
+        image::Plane object;  // (a matte channel is read where it is, not copied)
+        if (o.object)
+            object = matte(frame.ranks, ids_for(*frame.cryptomatte, o.name, nullptr));
+        const image::Plane& coverage = o.object ? object : frame.channels.at({"", o.name});
         image::Plane& v = out[o.param];
         image::parallel_for_index(size_t(height), [&](size_t yi) {
             const int y = int(yi);
@@ -156,13 +153,9 @@ void give(std::map<std::string, image::Plane> values, sim::FramePixels& pixels)
         for (const sim::SiteParam& s : sim::site_params())
             if (!slot && name == s.name)
                 slot = &s.plane(pixels.site);
-        if (!slot) {
-            std::vector<std::string> names;
-            for (const config::ParamDef* def : config::mappable_params())
-                names.push_back(def->name);
-            throw Error(ErrorKind::usage, format("'{}' takes no value per site; those that do: {}", name,
-                                                 OIIO::Strutil::join(names, ", ")));
-        }
+        if (!slot)
+            throw Error(ErrorKind::usage,
+                        format("'{}' takes no value per site; those that do: {}", name, config::mappable_names()));
         *slot = std::move(plane);
     }
 }

@@ -133,11 +133,8 @@ void apply_line(const std::string& key, const std::vector<std::string>& values, 
     for (const char* kind : {"map", "object", "matte"})  // art direction of a parameter the model takes whole
         if (!def && k.rfind(kind, 0) == 0 && k.size() > std::strlen(kind))
             if (const ParamDef* target = find_param(k.substr(std::strlen(kind)))) {
-                std::string names;
-                for (const ParamDef* m : mappable_params())
-                    names += (names.empty() ? "" : ", ") + m->name;
                 errors.push_back({where, key, format("{} takes no value per site (no map, object or matte); those "
-                                                     "that do: {}", target->name, names)});
+                                                     "that do: {}", target->name, mappable_names())});
                 return;
             }
     if (!def) {

@@ -311,6 +311,14 @@ std::vector<const ParamDef*> mappable_params()
     return out;
 }
 
+std::string mappable_names()
+{
+    std::vector<std::string> names;
+    for (const ParamDef* def : mappable_params())
+        names.push_back(def->name);
+    return OIIO::Strutil::join(names, ", ");
+}
+
 std::string normalize_key(std::string_view key)
 {
     std::string out;

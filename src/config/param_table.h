@@ -44,6 +44,8 @@ struct ParamDef {
 
 /// The parameters that take maps, in the table's order.
 std::vector<const ParamDef*> mappable_params();
+/// Their names, "waterAmount, glueAmount, ..." (for the messages that list them).
+std::string mappable_names();
 
 const std::vector<ParamDef>& param_table();
 
