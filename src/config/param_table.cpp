@@ -219,7 +219,7 @@ std::vector<ParamDef> make_table()
                          "the Cryptomatte whose names 'object ...' lines select (a view layer's prefix may be left "
                          "out: CryptoObject finds ViewLayer.CryptoObject)"));
     for (const char* name : {"waterAmount", "glueAmount", "lambda", "epsilonS", "epsilonB", "eta", "mu", "xi", "omega", "k1", "k2",
-                             "k3", "k4", "k5", "q1", "gamma", "varsigma"})
+                             "k3", "k4", "k5", "q1", "gamma", "varsigma", "speedScale"})
         for (ParamDef& def : table)
             if (def.name == name)
                 def.mappable = true;

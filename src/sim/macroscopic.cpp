@@ -52,8 +52,9 @@ void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books)
             st.rho.row(y)[x] = rho;
             for (int i = 0; i < d2q9::q; ++i)  // even a stray f keeps the tile awake
                 water |= st.f[i].row(y)[x] != 0.f;
-            st.ux.row(y)[x] = p.speed_scale * ux;
-            st.uy.row(y)[x] = p.speed_scale * uy;
+            const float scale = at_site(site_row(p.speed_scale_at, y), p.speed_scale, x);  // (art direction)
+            st.ux.row(y)[x] = scale * ux;
+            st.uy.row(y)[x] = scale * uy;
         }
         books.surface += surface;
         books.boundary += boundary;

@@ -59,6 +59,8 @@ struct InkParams {
     const Plane* gamma_at = nullptr;
     const Plane* varsigma_at = nullptr;
     const float* hindrance_rows = nullptr;  ///< SitePlanes::hindrance_rows: gamma, varsigma
+    const Plane* speed_scale_at = nullptr;
+    float speed_scale_most = 0;  ///< the largest of speed_scale_at (how far advection can reach)
     std::shared_ptr<const SitePlanes> site;
 };
 

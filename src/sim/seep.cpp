@@ -34,8 +34,9 @@ void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity_fi
                 // Thesis 4.3.1: the frame's velocity is imposed on the sites it wetted,
                 // after seeping so that the water that just arrived carries it.
                 if (impose && rho > 0.f) {
-                    float ux = (velocity_field ? (*velocity_field)[0].row(y)[x] : p.initial_velocity[0]) / p.speed_scale;
-                    float uy = (velocity_field ? (*velocity_field)[1].row(y)[x] : p.initial_velocity[1]) / p.speed_scale;
+                    const float scale = at_site(site_row(p.speed_scale_at, y), p.speed_scale, x);  // (art direction)
+                    float ux = (velocity_field ? (*velocity_field)[0].row(y)[x] : p.initial_velocity[0]) / scale;
+                    float uy = (velocity_field ? (*velocity_field)[1].row(y)[x] : p.initial_velocity[1]) / scale;
                     clamp_speed(ux, uy, kMaxLatticeSpeed);
                     const float rho0_psi = p.rho0 * smoothstep(0.f, p.alpha, rho);
                     for (int i = 0; i < d2q9::q; ++i)

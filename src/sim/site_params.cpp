@@ -13,9 +13,9 @@ namespace inkplay::sim {
             [](const InkParams& p) { return p.value_member; }                                                       \
     }
 
-const std::array<SiteParam, 15>& site_params()
+const std::array<SiteParam, 16>& site_params()
 {
-    static const std::array<SiteParam, 15> table = {
+    static const std::array<SiteParam, 16> table = {
         INKPLAY_SITE_PARAM("lambda", lambda, lambda_at, lambda),
         INKPLAY_SITE_PARAM("epsilonS", epsilon_s, epsilon_s_at, epsilon_s),
         INKPLAY_SITE_PARAM("epsilonB", epsilon_b, epsilon_b_at, epsilon_b),
@@ -31,6 +31,7 @@ const std::array<SiteParam, 15>& site_params()
         INKPLAY_SITE_PARAM("q1", q1, q1_at, q[0]),
         INKPLAY_SITE_PARAM("gamma", gamma, gamma_at, gamma),
         INKPLAY_SITE_PARAM("varsigma", varsigma, varsigma_at, varsigma),
+        INKPLAY_SITE_PARAM("speedScale", speed_scale, speed_scale_at, speed_scale),
     };
     return table;
 }
@@ -74,6 +75,11 @@ void direct(InkParams& p, SitePlanes planes)
     }
     p.blocking_rows = owner->blocking_rows.empty() ? nullptr : owner->blocking_rows.data();
     p.hindrance_rows = owner->hindrance_rows.empty() ? nullptr : owner->hindrance_rows.data();
+    p.speed_scale_most = 0;
+    if (owner->speed_scale)  // (advection sizes its reach by it: in place or with a second buffer)
+        for (int y = 0; y < owner->speed_scale->height(); ++y)
+            for (int x = 0; x < owner->speed_scale->width(); ++x)
+                p.speed_scale_most = std::max(p.speed_scale_most, owner->speed_scale->at(x, y));
     p.site = owner->empty() ? nullptr : std::shared_ptr<const SitePlanes>(std::move(owner));
 }
 

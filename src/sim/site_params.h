@@ -20,6 +20,7 @@ struct SitePlanes {
     std::optional<Plane> k[5];             ///< the blocking weights k1 .. k5 (thesis eq. 10)
     std::optional<Plane> q1;               ///< the pinning threshold's base (thesis eq. 13)
     std::optional<Plane> gamma, varsigma;  ///< MoXi's hindrance
+    std::optional<Plane> speed_scale;      ///< thesis 5.1's speedScale
     bool hindrance_directed() const { return gamma || varsigma; }
     bool blocking_directed() const { return k[0] || k[1] || k[2] || k[3] || k[4] || q1; }
     bool empty() const;
@@ -39,7 +40,7 @@ struct SiteParam {
     float (*value)(const InkParams&);
 };
 /// Every one, in the order the direction AOV lists them.
-const std::array<SiteParam, 15>& site_params();
+const std::array<SiteParam, 16>& site_params();
 
 /// `p` with `planes` as its per-site values (an empty SitePlanes: none).
 void direct(InkParams& p, SitePlanes planes);

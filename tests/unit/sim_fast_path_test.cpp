@@ -110,6 +110,7 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
             planes.k[3] = image::Plane(71, 53);
             planes.q1 = image::Plane(71, 53);
             planes.gamma = image::Plane(71, 53);
+            planes.speed_scale = image::Plane(71, 53);  // up to 3: advection needs its second buffer
             for (int y = 0; y < 53; ++y)
                 for (int x = 0; x < 71; ++x) {  // ramps across and down, a different one each time
                     const float t = float(x) / 70.f, u = float(y) / 52.f;
@@ -124,6 +125,7 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
                     planes.k[3]->at(x, y) = 0.1f + 0.5f * t;
                     planes.q1->at(x, y) = 0.05f + 0.3f * t * u;
                     planes.gamma->at(x, y) = 0.9f * u;
+                    planes.speed_scale->at(x, y) = 1.f + 2.f * t;
                 }
             s.direct(std::move(planes));
             s.deposit(disc_stamp(71, 53, step ? 40.f : 28.f, 26, 12, 2.5f));
@@ -141,10 +143,12 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
                     sim::SitePlanes planes;
                     planes.eta = image::Plane(60, 44);
                     planes.varsigma = image::Plane(60, 44);
+                    planes.speed_scale = image::Plane(60, 44);  // at most 1.85: advection in place
                     for (int y = 0; y < 44; ++y)
                         for (int x = 0; x < 60; ++x) {
                             planes.eta->at(x, y) = 0.02f * float(x) / 59.f;
                             planes.varsigma->at(x, y) = 0.002f + 0.05f * float(y) / 43.f;
+                            planes.speed_scale->at(x, y) = 1.2f + 0.6f * float(y) / 43.f;
                         }
                     s.direct(std::move(planes));
                     s.deposit(disc_stamp_with(channels, 60, 44, 30, 22, 11, 2.5f));

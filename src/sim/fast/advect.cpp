@@ -348,7 +348,9 @@ bool can_advect_in_place(const InkParams& p, bool periodic)
     // Stored velocities never exceed speedScale x the lattice clamp, so a back trace
     // moves at most this far per axis; below one site (with a margin for rounding)
     // every corner is a neighbour. (Defaults: 2.5 x 1.85 x 0.15 = 0.69.)
-    const double reach = double(p.pf_back_distribution) * double(p.speed_scale) * double(kMaxLatticeSpeed);
+    // (directed per site: the largest speedScale anywhere, SitePlanes)
+    const double reach =
+        double(p.pf_back_distribution) * double(std::max(p.speed_scale, p.speed_scale_most)) * double(kMaxLatticeSpeed);
     return !periodic && reach < 0.99;
 }
 

@@ -70,10 +70,12 @@ struct BlockNotes {
     }
 }
 
-template <int... I>
+/// Directed: speedScale per site from `scale` (the row; art direction).
+template <bool Directed, int... I>
 [[gnu::always_inline]] inline void macroscopic_block(float* const* rows, float* rho_out, float* ux_out, float* uy_out,
                                                      float* evaporated, int x0, int n, const InkParams& p,
-                                                     BlockNotes& notes, int& water, std::integer_sequence<int, I...>)
+                                                     BlockNotes& notes, int& water, const float* scale,
+                                                     std::integer_sequence<int, I...>)
 {
     float* const f[d2q9::q] = {(rows[I] + x0)...};
     const float rho0 = p.rho0, speed_scale = p.speed_scale;
@@ -106,8 +108,9 @@ template <int... I>
         uy = select(stopped, 0.f, uy);
         clamp_speed_branch_free(ux, uy, limit);
         rho_out[x0 + j] = rho;
-        ux_out[x0 + j] = speed_scale * ux;
-        uy_out[x0 + j] = speed_scale * uy;
+        const float s = Directed ? scale[x0 + j] : speed_scale;
+        ux_out[x0 + j] = s * ux;
+        uy_out[x0 + j] = s * uy;
         any |= (0 | ... | int(out[I] != 0.f));  // even a stray f keeps the tile awake
     }
     water |= any;
@@ -129,8 +132,12 @@ void macroscopic(State& st, const std::array<Plane*, d2q9::q>& lattice, Plane& r
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
             const int n = std::min(kBlock, tile.x1 - b0);
             evaporation_rates(st, st.rho, p, y, b0, n, notes);
-            macroscopic_block(f, rho_new.row(y), st.ux.row(y), st.uy.row(y), st.evaporated.row(y), b0, n, p, notes,
-                              water, std::make_integer_sequence<int, d2q9::q>());
+            if (const float* scale = site_row(p.speed_scale_at, y))
+                macroscopic_block<true>(f, rho_new.row(y), st.ux.row(y), st.uy.row(y), st.evaporated.row(y), b0, n, p,
+                                        notes, water, scale, std::make_integer_sequence<int, d2q9::q>());
+            else
+                macroscopic_block<false>(f, rho_new.row(y), st.ux.row(y), st.uy.row(y), st.evaporated.row(y), b0, n,
+                                         p, notes, water, nullptr, std::make_integer_sequence<int, d2q9::q>());
             int any_bad = 0;
             for (int j = 0; j < n; ++j)
                 any_bad |= notes.bad[j];

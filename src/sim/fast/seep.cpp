@@ -15,10 +15,12 @@ constexpr int kBlock = 256;  // sites per pass: phi stays in L1 between the pass
 /// w_i phi (at rest: momentum unchanged). With `impose` (thesis 4.3.1, = sim::seep's
 /// imposition, as selects), a site the deposit wetted that holds water after seeping
 /// is set instead to the equilibrium of that rho at the frame's velocity,
-/// `velocity(j)` (scaled units). One pass over the nine planes for both.
-template <bool impose, typename Velocity, int... I>
+/// `velocity(j)` (scaled units). One pass over the nine planes for both. Directed:
+/// speedScale per site from `scale` (the row from x0; art direction).
+template <bool impose, bool Directed, typename Velocity, int... I>
 [[gnu::always_inline]] inline void seep_lattice(State& st, const InkParams& p, int y, int x0, int n, const float* phi,
-                                                Velocity&& velocity, std::integer_sequence<int, I...>)
+                                                Velocity&& velocity, const float* scale,
+                                                std::integer_sequence<int, I...>)
 {
     const float* rho = st.rho.row(y) + x0;
     const std::uint8_t* deposited = st.deposited.row(y) + x0;
@@ -35,8 +37,9 @@ template <bool impose, typename Velocity, int... I>
             const bool on = (deposited[j] != 0) & (r > 0.f);
             float ux, uy;
             velocity(j, ux, uy);
-            ux /= speed_scale;
-            uy /= speed_scale;
+            const float s = Directed ? scale[j] : speed_scale;
+            ux /= s;
+            uy /= s;
             clamp_speed_branch_free(ux, uy, limit);
             const float rho0_psi = rho0 * smoothstep_from_zero(alpha, r);
             ((f[I][j] = select(on, equilibrium<I>(r, rho0_psi, ux, uy), seeped[I])), ...);
@@ -91,6 +94,13 @@ void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity, b
                 any_deposited |= deposited[b0 + j];
             // The velocity after seeping, so that the water that just arrived carries it.
             const auto lattice = std::make_integer_sequence<int, d2q9::q>();
+            const float* scale = site_row(p.speed_scale_at, y);
+            auto impose_with = [&](auto&& v) __attribute__((always_inline)) {
+                if (scale)
+                    seep_lattice<true, true>(st, p, y, b0, n, phi, v, scale + b0, lattice);
+                else
+                    seep_lattice<true, false>(st, p, y, b0, n, phi, v, nullptr, lattice);
+            };
             if (impose && any_deposited) {
                 if (velocity) {  // the frame's field
                     const float* vx = (*velocity)[0].row(y) + b0;
@@ -99,17 +109,17 @@ void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity, b
                         ux = vx[j];
                         uy = vy[j];
                     };
-                    seep_lattice<true>(st, p, y, b0, n, phi, field, lattice);
+                    impose_with(field);
                 } else {  // initialVelocity
                     const float vx = p.initial_velocity[0], vy = p.initial_velocity[1];
                     auto uniform = [&](int, float& ux, float& uy) __attribute__((always_inline)) {
                         ux = vx;
                         uy = vy;
                     };
-                    seep_lattice<true>(st, p, y, b0, n, phi, uniform, lattice);
+                    impose_with(uniform);
                 }
             } else if (seeping) {
-                seep_lattice<false>(st, p, y, b0, n, phi, [](int, float&, float&) {}, lattice);
+                seep_lattice<false, false>(st, p, y, b0, n, phi, [](int, float&, float&) {}, nullptr, lattice);
             }
             if (seeping) {  // (a loop condition of its own would keep the loop scalar)
 #pragma GCC ivdep
