@@ -66,7 +66,7 @@ install(FILES ocio/config.ocio DESTINATION ${CMAKE_INSTALL_DATADIR}/inkplay/ocio
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/inkplay)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/inkplay)
 if(TARGET inkplay_frei0r)
-  install(TARGETS inkplay_frei0r LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/frei0r-1)
+  install(TARGETS inkplay_frei0r inkplay_frei0r_map LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/frei0r-1)
 endif()
 if(TARGET inkplay_python)
   install(TARGETS inkplay_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)

@@ -8,14 +8,20 @@ find_path(FREI0R_INCLUDE_DIR frei0r.h)
 if(NOT FREI0R_INCLUDE_DIR)
   message(STATUS "frei0r.h not found (frei0r-plugins-dev): the frei0r filter is not built")
 else()
-add_library(inkplay_frei0r MODULE frei0r/inkplay_frei0r.cpp)
-target_include_directories(inkplay_frei0r PRIVATE ${FREI0R_INCLUDE_DIR})
-target_link_libraries(inkplay_frei0r PRIVATE inkplay_app)
-# Only the f0r_* entry points are exported: our symbols cannot clash with the host's.
-target_link_options(inkplay_frei0r PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/frei0r/exports.map
-                    -Wl,--no-undefined)
-set_target_properties(inkplay_frei0r PROPERTIES PREFIX "" OUTPUT_NAME inkplay
-                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/frei0r-1)
+# The same source as a mixer2 (an MLT transition), inkplay_map.so: its second input
+# feeds the config's map and matte lines.
+foreach(target inkplay_frei0r inkplay_frei0r_map)
+  add_library(${target} MODULE frei0r/inkplay_frei0r.cpp)
+  target_include_directories(${target} PRIVATE ${FREI0R_INCLUDE_DIR})
+  target_link_libraries(${target} PRIVATE inkplay_app)
+  # Only the f0r_* entry points are exported: our symbols cannot clash with the host's.
+  target_link_options(${target} PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/frei0r/exports.map
+                      -Wl,--no-undefined)
+  set_target_properties(${target} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/frei0r-1)
+endforeach()
+set_target_properties(inkplay_frei0r PROPERTIES OUTPUT_NAME inkplay)
+set_target_properties(inkplay_frei0r_map PROPERTIES OUTPUT_NAME inkplay_map)
+target_compile_definitions(inkplay_frei0r_map PRIVATE INKPLAY_FREI0R_MIXER2)
 endif()
 
 # Python module: build/python/inkplay.cpython-*.so, for Debian's /usr/bin/python3.

@@ -3,6 +3,11 @@
 // ink is the output frame. One simulation per instance; time going backwards (a seek)
 // starts it again, the same time twice gives the same frame again without stepping.
 //
+// Built a second time with INKPLAY_FREI0R_MIXER2 as `inkplay_map`, a mixer2 (an MLT
+// transition): its second input's channels are `second.R`, `second.G`, `second.B` and
+// `second.A` for the config's map and matte lines (art direction, where the host can
+// hand in a second frame; ffmpeg's frei0r filter cannot).
+//
 // frei0r wants every double parameter in [0, 1]: each exposed parameter maps 0..1
 // linearly onto the parameter table's range, or a slider span inside it where that
 // range is open or unbounded (the explanation says which). `config` loads a thesis config file, so every parameter
@@ -94,12 +99,49 @@ const std::vector<std::string>& explanations()
     return all;
 }
 
+#ifdef INKPLAY_FREI0R_MIXER2
+constexpr bool kMixer = true;
+#else
+constexpr bool kMixer = false;
+#endif
+
+/// The channels a second input gives (the mixer's): "second.R" ... "second.A".
+int second_channel(const std::string& name)
+{
+    static const char* names[] = {"second.R", "second.G", "second.B", "second.A"};
+    for (int c = 0; c < 4; ++c)
+        if (name == names[c])
+            return c;
+    return -1;
+}
+
+/// Why the art direction of `d` cannot run here, or "".
+std::string refusal(const inkplay::art::Direction& d)
+{
+    if (d.empty())
+        return "";
+    if (!kMixer)
+        return "art direction (map, object and matte lines) reads channels and Cryptomattes of the input files or a "
+               "second input, and a frei0r filter is handed one RGBA frame: it cannot; the inkplay_map transition "
+               "(a frei0r mixer2, in MLT) takes maps and mattes from its second input, or direct the shot with the "
+               "inkplay CLI or the Python module";
+    if (d.uses_cryptomatte())
+        return "object lines need a Cryptomatte, and frei0r frames carry none: use matte lines on second.R .. second.A";
+    for (const auto& c : d.channels())
+        if (!c.sequence.empty() || second_channel(c.channel) < 0)
+            return "'" + (c.sequence.empty() ? c.channel : c.sequence + ":" + c.channel)
+                   + "': the inkplay_map transition's channels are its second input's second.R, second.G, second.B "
+                     "and second.A";
+    return "";
+}
+
 struct Instance {
     int width = 0, height = 0;
     std::string config;                                  ///< a thesis config file, or ""
     std::string paper;                                   ///< a paper preset, or "" (the config's or default)
     std::optional<double> values[kExposedCount];         ///< set by the host, 0..1
     std::unique_ptr<inkplay::app::Shot> session;         ///< made at the first frame
+    inkplay::art::Direction direction;                   ///< the mixer's maps and mattes
     std::string failed;                                  ///< why the settings do not run
     double last_time = -1;
     std::vector<uint32_t> last_output;
@@ -137,11 +179,9 @@ struct Instance {
             return session.get();
         try {
             auto params = inkplay::config::resolve_params(config, assignments());
-            if (!inkplay::art::direction_of(params).empty())
-                throw inkplay::Error(inkplay::ErrorKind::config,
-                                     "art direction (map, object and matte lines) reads channels and Cryptomattes "
-                                     "of the input files or a second input, and a frei0r filter is handed one RGBA "
-                                     "frame: it cannot; direct the shot with the inkplay CLI or the Python module");
+            direction = inkplay::art::direction_of(params);
+            if (const std::string why = refusal(direction); !why.empty())
+                throw inkplay::Error(inkplay::ErrorKind::config, why);
             session = std::make_unique<inkplay::app::Shot>(std::move(params), width, height, inkplay::app::Shot::Setup{});
             for (const auto& w : session->warnings())
                 std::fprintf(stderr, "inkplay frei0r: warning: %s\n", w.c_str());
@@ -171,6 +211,24 @@ inkplay::sim::FramePixels pixels_of(const uint32_t* frame, int width, int height
     return px;
 }
 
+/// The mixer's art direction: the maps and mattes of `in` from `second`'s channels.
+void direct(Instance& in, const uint32_t* second, inkplay::sim::FramePixels& px)
+{
+    if (in.direction.empty() || !second)
+        return;
+    inkplay::art::FrameMattes frame;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(second);
+    for (const auto& c : in.direction.channels()) {
+        const int channel = second_channel(c.channel);
+        inkplay::image::Plane plane(in.width, in.height);
+        for (int y = 0; y < in.height; ++y)
+            for (int x = 0; x < in.width; ++x)
+                plane.at(x, y) = bytes[(size_t(y) * in.width + x) * 4 + channel] / 255.f;
+        frame.channels[c] = std::move(plane);
+    }
+    inkplay::art::give(inkplay::art::resolve(in.direction, in.session->params(), frame, in.width, in.height), px);
+}
+
 void write_frame(const inkplay::sim::Rendered& image, int width, int height, uint32_t* frame)
 {
     auto* bytes = reinterpret_cast<unsigned char*>(frame);
@@ -191,16 +249,19 @@ void f0r_deinit() {}
 
 void f0r_get_plugin_info(f0r_plugin_info_t* info)
 {
-    info->name = "inkplay";
+    info->name = kMixer ? "inkplay_map" : "inkplay";
     info->author = "InkPlay";
-    info->plugin_type = F0R_PLUGIN_TYPE_FILTER;
+    info->plugin_type = kMixer ? F0R_PLUGIN_TYPE_MIXER2 : F0R_PLUGIN_TYPE_FILTER;
     info->color_model = F0R_COLOR_MODEL_RGBA8888;
     info->frei0r_version = FREI0R_MAJOR_VERSION;
     info->major_version = 0;
     info->minor_version = 1;
     info->num_params = 2 + kExposedCount;
-    info->explanation = "Ink and watercolour on absorbent paper (MoXi lattice-Boltzmann model): each frame's "
-                        "alpha deposits ink that bleeds and dries";
+    info->explanation = kMixer ? "Ink and watercolour on absorbent paper (MoXi lattice-Boltzmann model), directed: "
+                                 "the first input's alpha deposits ink, the second's channels (second.R .. second.A) "
+                                 "feed the config's map and matte lines"
+                               : "Ink and watercolour on absorbent paper (MoXi lattice-Boltzmann model): each frame's "
+                                 "alpha deposits ink that bleeds and dries";
 }
 
 void f0r_get_param_info(f0r_param_info_t* info, int index)
@@ -281,9 +342,12 @@ void f0r_get_param_value(f0r_instance_t instance, f0r_param_t param, int index)
     *static_cast<double*>(param) = value;
 }
 
-void f0r_update(f0r_instance_t instance, double time, const uint32_t* inframe, uint32_t* outframe)
+}  // extern "C"
+
+namespace {
+/// One frame: `second` is the mixer's second input (nullptr in the filter).
+void update(Instance* in, double time, const uint32_t* inframe, const uint32_t* second, uint32_t* outframe)
 {
-    auto* in = static_cast<Instance*>(instance);
     const size_t n = size_t(in->width) * size_t(in->height);
     if (time < in->last_time)  // a seek backwards: the ink of later frames must not be there
         in->restart();
@@ -297,7 +361,9 @@ void f0r_update(f0r_instance_t instance, double time, const uint32_t* inframe, u
         return;
     }
     try {
-        session->deposit(pixels_of(inframe, in->width, in->height));
+        inkplay::sim::FramePixels pixels = pixels_of(inframe, in->width, in->height);
+        direct(*in, second, pixels);
+        session->deposit(pixels);
         session->step();
         write_frame(session->render(), in->width, in->height, outframe);
     } catch (const std::exception& e) {  // a diverged simulation: say so, pass the frame through
@@ -308,6 +374,20 @@ void f0r_update(f0r_instance_t instance, double time, const uint32_t* inframe, u
     }
     in->last_time = time;
     in->last_output.assign(outframe, outframe + n);
+}
+}  // namespace
+
+extern "C" {
+
+void f0r_update(f0r_instance_t instance, double time, const uint32_t* inframe, uint32_t* outframe)
+{
+    update(static_cast<Instance*>(instance), time, inframe, nullptr, outframe);
+}
+
+void f0r_update2(f0r_instance_t instance, double time, const uint32_t* inframe1, const uint32_t* inframe2,
+                 const uint32_t*, uint32_t* outframe)
+{
+    update(static_cast<Instance*>(instance), time, inframe1, inframe2, outframe);
 }
 
 }  // extern "C"

@@ -241,7 +241,7 @@ public:
         if (velocity)
             pixels.velocity = velocity_from_array(*velocity, width(), height());
         if (maps)
-            art::give(maps_from_arrays(*maps, width(), height()), pixels);
+            art::give({maps_from_arrays(*maps, width(), height()), {}}, pixels);
         deposited(pixels);
     }
 

@@ -2,6 +2,7 @@
 
 #include "app/ink_params.h"
 #include "common/error.h"
+#include "config/presets.h"
 #include "io/textures.h"
 
 #include <OpenImageIO/filesystem.h>
@@ -82,6 +83,14 @@ Paper setup_paper(const config::ParamSet& params, int width, int height, const s
     saved("alumTexture", paper.textures.alum);
     saved("pinningTexture", paper.textures.pinning);
     return paper;
+}
+
+sim::PaperTextures object_paper(const config::ParamSet& params, const std::string& paper, int width, int height)
+{
+    if (paper == "blank")
+        return blank_paper(width, height);
+    const config::ParamSet on_paper = config::with_paper(params, paper);
+    return sim::generate_paper(width, height, (std::uint64_t)on_paper.integer("seed"), paper_recipe(on_paper));
 }
 
 }  // namespace inkplay::app

@@ -26,4 +26,9 @@ struct Paper {
 Paper setup_paper(const config::ParamSet& params, int width, int height, const std::string& output_dir,
                   bool save_generated = true, bool strict = false);
 
+/// A paper inside objects or mattes (docs/art-direction.md "Papers per object"): the
+/// preset `paper` generated as the shot would be on it, with the shot's seed; always
+/// generated (a scanned grain belongs to the shot's own paper).
+sim::PaperTextures object_paper(const config::ParamSet& params, const std::string& paper, int width, int height);
+
 }  // namespace inkplay::app

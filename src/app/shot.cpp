@@ -3,6 +3,7 @@
 #include "app/ink_params.h"
 #include "app/paper_setup.h"
 #include "app/shot_checkpoint.h"
+#include "art/direction.h"
 #include "common/error.h"
 #include "image/pixels.h"
 
@@ -26,6 +27,13 @@ sim::CarryRules carry_rules(const config::ParamSet& params)
     rules.regenerate_frames = int(params.integer("paperRegenerateFrames"));
     return rules;
 }
+std::vector<sim::PaperTextures> object_papers(const config::ParamSet& params, int width, int height)
+{
+    std::vector<sim::PaperTextures> out;
+    for (const std::string& paper : art::direction_of(params).papers())
+        out.push_back(object_paper(params, paper, width, height));
+    return out;
+}
 }  // namespace
 
 Shot::Shot(config::ParamSet params, int width, int height, const Setup& setup)
@@ -38,8 +46,12 @@ Shot::Shot(config::ParamSet params, int width, int height, const Setup& setup)
     m_notes = std::move(paper.notes);
     m_paper = paper.description;
     m_simulation.set_paper(std::move(paper.textures));
+    m_object_papers = object_papers(m_params, width, height);
+    sim::State& st = m_simulation.mutable_state();
     if (m_follow)
-        m_simulation.mutable_state().carry_along();
+        st.carry_along();
+    else if (!m_object_papers.empty())  // (kept apart: each frame blends the objects' papers over it)
+        st.own_paper = sim::PaperTextures{st.grain, st.alum, st.pinning, st.relief};
 }
 
 namespace {
@@ -63,8 +75,12 @@ Shot::Shot(config::ParamSet params, io::LoadedCheckpoint checkpoint, const std::
       m_carry_rules(carry_rules(m_params)), m_refresh_rate(float(m_params.real("refreshRate"))),
       m_input_id(input_id.empty() ? checkpoint.info.input : input_id),
       m_position{checkpoint.info.next_frame, checkpoint.info.steps_done, checkpoint.info.last_written},
-      m_simulation(checked(checkpoint, m_params, input_id, width, height), ink_params(m_params))
+      m_simulation(checked(checkpoint, m_params, input_id, width, height), ink_params(m_params)),
+      m_object_papers(object_papers(m_params, this->width(), this->height()))
 {
+    if (!m_object_papers.empty() && !m_follow && !m_simulation.state().own_paper)
+        throw Error(ErrorKind::config, checkpoint.path + " holds no paper of the shot's own to blend the objects' "
+                                                         "papers over (made without papers per object)");
 }
 
 void Shot::deposit(const sim::FramePixels& pixels)
@@ -75,6 +91,8 @@ void Shot::deposit(const sim::FramePixels& pixels)
                     format("a frame of {}x{} cannot be deposited on a {}x{} simulation", w, h, width(), height()));
     sim::Stamp stamp = sim::build_stamp(pixels, m_rules);
     m_simulation.direct(pixels.site);  // (a copy: the pixels are the caller's)
+    if (!m_object_papers.empty())
+        sim::blend_papers(m_simulation.mutable_state(), m_object_papers, pixels.papers);
     if (m_follow)
         sim::follow_deposit(m_simulation.mutable_state(), stamp, sim::resolve_alpha(pixels, m_rules), m_refresh_rate);
     m_simulation.deposit(stamp);

@@ -49,7 +49,8 @@ public:
 
     /// Deposits a frame by the thesis' alpha rules and amounts (stamp.h), pixels in the
     /// working space; in temporal follow only where the carried paper lacks it
-    /// (sim::follow_deposit). A frame of another size is an Error(usage).
+    /// (sim::follow_deposit). Papers per object are blended in first (sim::blend_papers).
+    /// A frame of another size is an Error(usage).
     void deposit(const sim::FramePixels& pixels);
     /// The per-site parameters of `pixels` (art direction) for the next steps, without
     /// depositing it (a resumed shot's: FrameLoop).
@@ -93,6 +94,7 @@ private:
     std::string m_paper;
     Position m_position;
     sim::Simulation m_simulation;
+    std::vector<sim::PaperTextures> m_object_papers;  ///< art::Direction::papers()'s, generated
 };
 
 }  // namespace inkplay::app

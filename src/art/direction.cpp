@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/numbers.h"
+#include "config/presets.h"
 #include "image/parallel.h"
 
 #include <OpenImageIO/strutil.h>
@@ -54,6 +55,15 @@ std::vector<std::string> Direction::params() const
     return out;
 }
 
+std::vector<std::string> Direction::papers() const
+{
+    std::vector<std::string> out;
+    for (const Override& o : overrides)
+        if (o.param == "paper" && std::find(out.begin(), out.end(), o.paper) == out.end())
+            out.push_back(o.paper);
+    return out;
+}
+
 std::vector<ChannelRef> Direction::channels() const
 {
     std::vector<ChannelRef> out;
@@ -76,11 +86,13 @@ std::vector<std::string> Direction::describe() const
     for (const ParamMap& m : maps)
         out.push_back(format("{} from {}: {} at {} .. {} at {}", m.param, shown(m.source), format_number(m.lo),
                              format_number(m.from), format_number(m.hi), format_number(m.to)));
-    for (const Override& o : overrides)
-        out.push_back(o.object ? format("{} = {} inside the objects '{}' of the Cryptomatte {}", o.param,
-                                        format_number(o.value), o.name, cryptomatte)
-                               : format("{} = {} inside the matte {} of the input frames", o.param,
-                                        format_number(o.value), o.name));
+    for (const Override& o : overrides) {
+        const std::string value = o.param == "paper" ? o.paper : format_number(o.value);
+        out.push_back((o.object ? format("{} = {} inside the objects '{}' of the Cryptomatte {}", o.param, value,
+                                         o.name, cryptomatte)
+                                : format("{} = {} inside the matte {} of the input frames", o.param, value, o.name))
+                      + o.note);
+    }
     return out;
 }
 
@@ -88,6 +100,26 @@ Direction direction_of(const config::ParamSet& params)
 {
     Direction d;
     d.cryptomatte = params.text("cryptomatte");
+    for (const bool object : {true, false}) {  // papers, and the per-site parameters they bring
+        const auto& values = params.values(object ? "object paper" : "matte paper");
+        for (size_t i = 0; i + 1 < values.size(); i += 2) {
+            const std::string paper = config::normalize_key(values[i + 1]);  // (choices are lower case)
+            const config::ParamSet on_paper = config::with_paper(params, paper);
+            std::vector<std::string> whole;  // what the paper sets that the model takes for the whole frame
+            const std::string& recipe = config::find_param("paper")->group;  // (the textures': generated)
+            for (const config::ParamDef& def : config::param_table())
+                if (!def.mappable && def.type == config::ParamType::real && def.group != recipe
+                    && on_paper.real(def.name) != params.real(def.name))
+                    whole.push_back(format("{} {}", def.name, on_paper.written(def.name)));
+            d.overrides.push_back({"paper", object, values[i], 0, paper,
+                                   whole.empty() ? "" : format(" (not per site: its {}; the shot's value holds)",
+                                                               OIIO::Strutil::join(whole, ", "))});
+            for (const config::ParamDef* def : config::mappable_params())
+                if (on_paper.real(def->name) != params.real(def->name))
+                    d.overrides.push_back({def->name, object, values[i], float(on_paper.real(def->name)), "",
+                                           format(" (paper {}'s)", paper)});
+        }
+    }
     for (const config::ParamDef* def : config::mappable_params()) {
         const auto& map = params.values("map " + def->name);
         if (!map.empty()) {
@@ -105,10 +137,11 @@ Direction direction_of(const config::ParamSet& params)
     return d;
 }
 
-std::map<std::string, image::Plane> resolve(const Direction& direction, const config::ParamSet& params,
-                                            const FrameMattes& frame, int width, int height)
+Resolved resolve(const Direction& direction, const config::ParamSet& params, const FrameMattes& frame, int width,
+                 int height)
 {
-    std::map<std::string, image::Plane> out;
+    Resolved resolved;
+    std::map<std::string, image::Plane>& out = resolved.values;
     for (const std::string& name : direction.params()) {
         image::Plane& v = out[name];
         v = image::Plane(width, height, image::Plane::Uninitialized{});
@@ -127,11 +160,25 @@ std::map<std::string, image::Plane> resolve(const Direction& direction, const co
             }
         });
     }
+    const std::vector<std::string> papers = direction.papers();
     for (const Override& o : direction.overrides) {
         image::Plane object;  // (a matte channel is read where it is, not copied)
         if (o.object)
             object = matte(frame.ranks, ids_for(*frame.cryptomatte, o.name, nullptr));
         const image::Plane& coverage = o.object ? object : frame.channels.at({"", o.name});
+        if (o.param == "paper") {
+            sim::PaperLayer layer{int(std::find(papers.begin(), papers.end(), o.paper) - papers.begin()),
+                                  image::Plane(width, height, image::Plane::Uninitialized{})};
+            image::parallel_for_index(size_t(height), [&](size_t yi) {
+                const int y = int(yi);
+                for (int x = 0; x < width; ++x) {
+                    const float c = coverage.at(x, y);
+                    layer.coverage.at(x, y) = std::isnan(c) ? 0.f : std::clamp(c, 0.f, 1.f);
+                }
+            });
+            resolved.papers.push_back(std::move(layer));
+            continue;
+        }
         image::Plane& v = out[o.param];
         image::parallel_for_index(size_t(height), [&](size_t yi) {
             const int y = int(yi);
@@ -141,12 +188,13 @@ std::map<std::string, image::Plane> resolve(const Direction& direction, const co
             }
         });
     }
-    return out;
+    return resolved;
 }
 
-void give(std::map<std::string, image::Plane> values, sim::FramePixels& pixels)
+void give(Resolved resolved, sim::FramePixels& pixels)
 {
-    for (auto& [name, plane] : values) {
+    pixels.papers = std::move(resolved.papers);
+    for (auto& [name, plane] : resolved.values) {
         std::optional<image::Plane>* slot = name == "waterAmount" ? &pixels.water_amount
                                             : name == "glueAmount" ? &pixels.glue_amount
                                                                    : nullptr;

@@ -38,10 +38,12 @@ struct ParamMap {
 };
 
 struct Override {
-    std::string param;
+    std::string param;    ///< a per-site parameter, or "paper"
     bool object = true;   ///< a Cryptomatte object name (wildcards); else a matte channel
     std::string name;     ///< the name pattern, or the channel (in the input frames)
     float value = 0;
+    std::string paper;    ///< param "paper": the preset whose textures blend in
+    std::string note;     ///< for describe(): where a paper's values come from, what it leaves
 };
 
 struct Direction {
@@ -52,16 +54,28 @@ struct Direction {
     bool uses_cryptomatte() const;
     /// The parameters directed, in the table's order.
     std::vector<std::string> params() const;
+    /// The papers given inside objects and mattes, each once, in the order first given
+    /// (a FramePixels' PaperLayer names one by its index here).
+    std::vector<std::string> papers() const;
     /// The channels read, each once (input frames' first).
     std::vector<ChannelRef> channels() const;
     /// Memory a shot directed so holds per site: each directed parameter's plane in the
     /// simulation and in the frame read ahead, each channel read.
-    size_t bytes_per_site() const { return (2 * params().size() + channels().size()) * sizeof(float); }
+    /// A paper per object adds its four textures, its coverage in the frame read ahead
+    /// and the shot's own paper kept apart.
+    size_t bytes_per_site() const
+    {
+        const size_t papers = this->papers().size(), textures = papers ? 4 * (papers + 1) : 0;
+        return (2 * params().size() + channels().size() + textures + papers) * sizeof(float);
+    }
     /// One line per map and per override, for --check and the start-up report.
     std::vector<std::string> describe() const;
 };
 
-/// The Direction a parameter set gives (validated already by the table).
+/// The Direction a parameter set gives (validated already by the table). A paper inside
+/// objects or mattes brings its own per-site parameters (those its preset sets that
+/// differ from the shot's) as overrides of the same objects, before every explicit one,
+/// so that `object k2, hero*, 0.3` still wins over the paper's k2.
 Direction direction_of(const config::ParamSet& params);
 
 /// What one frame holds for a Direction: each ChannelRef's plane, its Cryptomatte.
@@ -74,13 +88,19 @@ struct FrameMattes {
 /// Each directed parameter's value per site: its shot value (`params`), then its map,
 /// then the overrides in order, v = lerp(v, value, coverage) (exact where the coverage
 /// is 0 or 1, and a map exact at lo and hi: a constant map gives the plain value's bits).
-std::map<std::string, image::Plane> resolve(const Direction& direction, const config::ParamSet& params,
-                                            const FrameMattes& frame, int width, int height);
+/// Each paper override's coverage (clamped to 0 .. 1) comes as a PaperLayer, in order.
+struct Resolved {
+    std::map<std::string, image::Plane> values;
+    std::vector<sim::PaperLayer> papers;
+};
+Resolved resolve(const Direction& direction, const config::ParamSet& params, const FrameMattes& frame, int width,
+                 int height);
 
 /// Hands each directed parameter's plane (by the table's name) to where the model
-/// takes it: the stamp's water and glue amounts, the steps' SitePlanes. A name the
-/// model does not take per site is an Error(usage) listing those it does.
-void give(std::map<std::string, image::Plane> values, sim::FramePixels& pixels);
+/// takes it: the stamp's water and glue amounts, the steps' SitePlanes, the paper
+/// layers. A name the model does not take per site is an Error(usage) listing those
+/// it does.
+void give(Resolved resolved, sim::FramePixels& pixels);
 
 /// The full name of `wanted` among a file's channels: itself, or the one channel whose
 /// name ends in "." + wanted; an Error(input_corrupt) naming `file` otherwise.

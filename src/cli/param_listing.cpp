@@ -29,6 +29,9 @@ void print_param_table(std::FILE* out)
         if (def.mappable)
             std::fprintf(out, "      per site: takes a map, and values per object and matte (map/object/matte %s)\n",
                          def.name.c_str());
+        else if (config::find_param("object " + def.name))
+            std::fprintf(out, "      per object: values per object and matte (object/matte %s), blended by coverage\n",
+                         def.name.c_str());
     }
     for (const auto& family : config::preset_families()) {
         std::fprintf(out, "\n%s: each sets these where nobody else did\n", family.title.c_str());

@@ -133,8 +133,13 @@ void apply_line(const std::string& key, const std::vector<std::string>& values, 
     for (const char* kind : {"map", "object", "matte"})  // art direction of a parameter the model takes whole
         if (!def && k.rfind(kind, 0) == 0 && k.size() > std::strlen(kind))
             if (const ParamDef* target = find_param(k.substr(std::strlen(kind)))) {
-                errors.push_back({where, key, format("{} takes no value per site (no map, object or matte); those "
-                                                     "that do: {}", target->name, mappable_names())});
+                if (target->name == "paper")
+                    errors.push_back({where, key, "a paper is a preset, not a number: it takes no map; 'object "
+                                                  "paper' and 'matte paper' give one inside objects and mattes"});
+                else
+                    errors.push_back({where, key,
+                                      format("{} takes no value per site (no map, object or matte); those that do: {}",
+                                             target->name, mappable_names())});
                 return;
             }
     if (!def) {
@@ -177,6 +182,61 @@ void split_assignment(std::string_view line, std::string_view separators, std::s
     values.emplace_back(OIIO::Strutil::strip(field));
 }
 
+/// A block of per-object or per-matte settings (docs/art-direction.md): `[object hero*]`
+/// or `[matte alpha2.A]`, then `waterAmount, 3`, `paper, xuan` ..., up to the next block
+/// or `[shot]`. Each line adds its pair to `object <name>` (`matte <name>`).
+struct Block {
+    std::string kind;  ///< "object" or "matte"
+    std::string name;  ///< the pattern or the channel
+    std::map<std::string, int> lines;  ///< the parameters set in it, and where
+};
+
+/// "[object hero*]" -> a Block; "[shot]" -> none; anything else -> the problem.
+std::optional<std::string> open_block(std::string_view inner, std::optional<Block>& block)
+{
+    inner = OIIO::Strutil::strip(inner);
+    if (OIIO::Strutil::iequals(inner, "shot")) {
+        block.reset();
+        return std::nullopt;
+    }
+    const size_t space = inner.find_first_of(" \t");
+    const std::string kind = OIIO::Strutil::lower(inner.substr(0, space));
+    const std::string name(space == std::string_view::npos ? "" : OIIO::Strutil::strip(inner.substr(space)));
+    if ((kind != "object" && kind != "matte") || name.empty())
+        return format("'[{}]': a block is [object NAME] (Cryptomatte names, wildcards) or [matte CHANNEL]; [shot] "
+                      "ends it", inner);
+    block = Block{kind, name, {}};
+    return std::nullopt;
+}
+
+/// One `parameter, value` line inside a block.
+void apply_block_line(Block& block, const std::string& key, const std::vector<std::string>& values, int number,
+                      const std::string& where, ParamSet& params, std::vector<Diagnostic>& errors)
+{
+    const ParamDef* target = find_param(key);
+    if (!target || !(target->mappable || target->name == "paper")) {
+        errors.push_back({where, key, format("{} inside [{} {}]: only these take a value per {}: {}, paper",
+                                             target ? "'" + target->name + "' is not set" : "unknown parameter",
+                                             block.kind, block.name, block.kind, mappable_names())});
+        return;
+    }
+    if (auto [it, fresh] = block.lines.emplace(target->name, number); !fresh) {
+        errors.push_back({where, target->name, format("set twice in [{} {}]: lines {} and {}", block.kind, block.name,
+                                                      it->second, number)});
+        return;
+    }
+    if (values.size() != 1) {
+        errors.push_back({where, target->name, format("expected 1 value, found {}", values.size())});
+        return;
+    }
+    const ParamDef& def = *find_param(block.kind + " " + target->name);
+    std::vector<std::string> pairs = params.values(def.name);
+    pairs.push_back(block.name);
+    pairs.push_back(values[0]);
+    if (auto problem = params.set(def, pairs, where))
+        errors.push_back({where, target->name, format("inside [{} {}]: {}", block.kind, block.name, *problem)});
+}
+
 }  // namespace
 
 void read_config_file(const std::string& path, ParamSet& params, std::vector<Diagnostic>& errors)
@@ -193,6 +253,7 @@ void read_config_file(const std::string& path, ParamSet& params, std::vector<Dia
 void read_config_text(std::istream& in, const std::string& path, ParamSet& params, std::vector<Diagnostic>& errors)
 {
     std::map<std::string, int> first_line;  // normalised key -> line
+    std::optional<Block> block;
     std::string line;
     int number = 0;
     while (std::getline(in, line)) {
@@ -204,11 +265,32 @@ void read_config_text(std::istream& in, const std::string& path, ParamSet& param
         const std::string_view stripped = OIIO::Strutil::strip(line);
         if (stripped.empty() || is_comment(stripped))
             continue;
+        const std::string where = format("{}:{}", path, number);
+        if (stripped.front() == '[') {
+            if (stripped.back() != ']')
+                errors.push_back({where, std::string(stripped), "a block's line is [object NAME], [matte CHANNEL] or [shot]"});
+            else if (auto problem = open_block(stripped.substr(1, stripped.size() - 2), block))
+                errors.push_back({where, "", *problem});
+            continue;
+        }
         std::string key;
         std::vector<std::string> values;
         split_assignment(stripped, ",;", key, values);
-        const std::string where = format("{}:{}", path, number);
-        if (const ParamDef* def = find_param(key)) {
+        if (block) {
+            apply_block_line(*block, key, values, number, where, params, errors);
+            continue;
+        }
+        const ParamDef* def = find_param(key);
+        if (def && def->type == ParamType::overrides && !params.values(def->name).empty()
+            && !first_line.count(normalize_key(def->name))) {  // after a block of this file: the pairs add up
+            std::vector<std::string> pairs = params.values(def->name);
+            pairs.insert(pairs.end(), values.begin(), values.end());
+            first_line.emplace(normalize_key(def->name), number);
+            if (auto problem = params.set(*def, pairs, where))
+                errors.push_back({where, def->name, *problem});
+            continue;
+        }
+        if (def) {
             auto [it, fresh] = first_line.emplace(normalize_key(def->name), number);
             if (!fresh) {
                 errors.push_back({where, def->name, format("set twice: lines {} and {}", it->second, number)});

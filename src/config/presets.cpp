@@ -115,4 +115,21 @@ void apply_presets(ParamSet& params)
     }
 }
 
+ParamSet with_paper(const ParamSet& params, const std::string& paper)
+{
+    ParamSet out = params;
+    const PresetFamily& papers = preset_families().front();
+    for (const Preset& preset : papers.presets)
+        for (const auto& [key, value] : preset.values)
+            if (out.origin(key).rfind("paper ", 0) == 0) {  // the shot's paper's, not the user's
+                const ParamDef& def = *find_param(key);
+                if (auto problem = out.set(def, {def.default_value}, "default"))
+                    throw Error(ErrorKind::internal, key + ": " + *problem);
+            }
+    if (auto problem = out.set(*find_param(papers.selector), {paper}, "object paper"))
+        throw Error(ErrorKind::internal, "paper " + paper + ": " + *problem);
+    apply_presets(out);
+    return out;
+}
+
 }  // namespace inkplay::config

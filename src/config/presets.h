@@ -35,4 +35,9 @@ const std::vector<PresetFamily>& preset_families();
 /// default, with the origin "<selector> <name>" ("paper xuan", "motionVectors blender").
 void apply_presets(ParamSet& params);
 
+/// `params` as a shot on the paper preset `paper` would have them (a paper per object,
+/// docs/art-direction.md): what any paper preset sets takes that paper's value, or the
+/// table's default where it sets nothing, unless the user set it.
+ParamSet with_paper(const ParamSet& params, const std::string& paper);
+
 }  // namespace inkplay::config

@@ -159,6 +159,12 @@ std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path)
         st.carry_along();  // (its planes are read below)
         st.carried->world = *world;
     }
+    if (spec.channelindex("own.grain") >= 0) {  // papers per object on a fixed sheet (paper_blend.h)
+        st.own_paper.emplace();
+        for (image::Plane* p : {&st.own_paper->grain, &st.own_paper->alum, &st.own_paper->pinning,
+                                &st.own_paper->relief})
+            p->allocate(spec.width, spec.height);  // (read below)
+    }
     st.step = number("inkplay:step");
     if (st.step < 0)
         invalid(path, "its step is negative");

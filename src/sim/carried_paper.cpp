@@ -84,20 +84,17 @@ void sample_row(const float* texture, std::int32_t stride, int tw, int th, const
     }
 }
 
-/// The grain, alum, pinning and relief at each site's coordinates; where fresh paper is
-/// fading in (a few sites), the two mixed with weights whose squares sum to one, which
-/// keeps the texture's contrast through the fade (Bousseau et al. 2007).
-void sample_paper(State& st)
+}  // namespace
+
+void sample_paper(const Carried& c, const PaperTextures& paper, const std::array<Plane*, 4>& target)
 {
-    const Carried& c = *st.carried;
-    const Plane* source[4] = {&c.source.grain, &c.source.alum, &c.source.pinning, &c.source.relief};
-    Plane* target[4] = {&st.grain, &st.alum, &st.pinning, &st.relief};
-    const int tw = c.source.grain.width(), th = c.source.grain.height();
-    parallel_for_index(size_t(st.height()), [&](size_t yi) {
+    const Plane* source[4] = {&paper.grain, &paper.alum, &paper.pinning, &paper.relief};
+    const int tw = paper.grain.width(), th = paper.grain.height(), width = c.paper_x.width();
+    parallel_for_index(size_t(c.paper_x.height()), [&](size_t yi) {
         const int y = int(yi);
         for (int t = 0; t < 4; ++t)
             sample_row(source[t]->row(0), std::int32_t(source[t]->stride()), tw, th, c.paper_x.row(y),
-                       c.paper_y.row(y), target[t]->row(y), st.width());
+                       c.paper_y.row(y), target[t]->row(y), width);
     });
     if (!any_above_zero(c.fade))
         return;
@@ -105,9 +102,9 @@ void sample_paper(State& st)
     for (int t = 0; t < 4; ++t)
         mean[t] = float(mean_of(*source[t]));
     const float inv_tw = 1.f / float(tw), inv_th = 1.f / float(th);
-    parallel_for_index(size_t(st.height()), [&](size_t yi) {
+    parallel_for_index(size_t(c.fade.height()), [&](size_t yi) {
         const int y = int(yi);
-        for (int x = 0; x < st.width(); ++x) {
+        for (int x = 0; x < width; ++x) {
             const float fade = c.fade.at(x, y);
             if (!(fade > 0.f))
                 continue;
@@ -121,6 +118,8 @@ void sample_paper(State& st)
         }
     });
 }
+
+namespace {
 
 /// How far a one-sided difference (dx, dy) is from the scale k: the larger of
 /// |d|^2 / k^2 and its inverse (no square root, no logarithm: only compared).
@@ -267,7 +266,7 @@ void carry_paper(State& st, const Carry& carry, const CarryRules& rules, const S
         regenerate(st, rules, scratch);
         break;
     }
-    sample_paper(st);
+    sample_paper(c, c.source, {&st.grain, &st.alum, &st.pinning, &st.relief});
 }
 
 } // namespace inkplay::sim

@@ -14,6 +14,12 @@ namespace inkplay::sim {
 /// motion) and samples the textures at them. `scratch` is a plane of the canvas size.
 void carry_paper(State& st, const Carry& carry, const CarryRules& rules, const Sampler& s, Plane& scratch);
 
+/// The grain, alum, pinning and relief of `paper` at each site's coordinates in `c`
+/// into `target`; where fresh paper is fading in (a few sites), the two mixed with
+/// weights whose squares sum to one, which keeps the texture's contrast through the
+/// fade (Bousseau et al. 2007).
+void sample_paper(const Carried& c, const PaperTextures& paper, const std::array<Plane*, 4>& target);
+
 /// How far the paper at each site is stretched or squeezed, from its coordinates'
 /// derivatives against the world map's scale: max(s1 / k, k / s2) - 1 for singular
 /// values s1 >= s2 and scale k; 0 across a seam (s1 > 4k: paper from two places meets,

@@ -5,6 +5,7 @@
 
 #include "sim/channels.h"
 #include "sim/motion_field.h"
+#include "sim/paper_blend.h"
 #include "sim/site_params.h"
 #include "sim/planes.h"
 
@@ -44,6 +45,8 @@ struct FramePixels {
     /// The other directed parameters' values per site, for the steps after this
     /// frame's deposit (SiteParams).
     SitePlanes site;
+    /// Papers inside objects and mattes, blended over the shot's own in order.
+    std::vector<PaperLayer> papers;
 };
 
 /// Thesis 4.3.1's alpha rules and the deposit amounts.

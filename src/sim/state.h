@@ -85,6 +85,9 @@ struct State {
     MaskPlane deposited;  ///< 1 where the pending deposit added water
     /// A moving shot's planes (temporal follow); empty in the thesis' fixed sheet.
     std::optional<Carried> carried;
+    /// The shot's own paper where other papers are blended in per object (paper_blend.h)
+    /// on a fixed sheet; in follow the carried paper's source is it.
+    std::optional<PaperTextures> own_paper;
 
     /// Makes `carried`: nothing covered, the paper where it lies now (grain ... relief as
     /// the source, each site at its own coordinates).
@@ -136,6 +139,12 @@ template <typename StateT, typename F> void for_each_plane(StateT& st, F&& f)
         f(std::string("carried.alum"), c.source.alum);
         f(std::string("carried.pinning"), c.source.pinning);
         f(std::string("carried.relief"), c.source.relief);
+    }
+    if (st.own_paper) {
+        f(std::string("own.grain"), st.own_paper->grain);
+        f(std::string("own.alum"), st.own_paper->alum);
+        f(std::string("own.pinning"), st.own_paper->pinning);
+        f(std::string("own.relief"), st.own_paper->relief);
     }
 }
 

@@ -98,8 +98,8 @@ def test_an_unknown_channel_or_parameter_is_an_error_naming_it(tmp):
     write_with(tmp / "c.exr", band(), {"ctrl.R": np.ones((60, 160), np.float32)})
     rc, _, err = run(tmp / "c.exr", "-o", tmp / "o.exr", "--map", "waterAmount=ctrl.G:0.5:4")
     assert rc == 65 and "c.exr: no channel 'ctrl.G'" in err and "ctrl.R" in err, err
-    rc, _, err = run(tmp / "c.exr", "-o", tmp / "o.exr", "--map", "speedScale=ctrl.R:1:1.5")
-    assert rc == 78 and "speedScale takes no value per site" in err, err
+    rc, _, err = run(tmp / "c.exr", "-o", tmp / "o.exr", "--map", "q2=ctrl.R:0.1:0.2")
+    assert rc == 78 and "q2 takes no value per site" in err, err
     rc, _, err = run(tmp / "c.exr", "-o", tmp / "o.exr", "--map", "waterAmount=ctrl.R:0.5:40")
     assert rc == 78 and "40 is outside [0, 10]" in err, err
     nan = np.ones((60, 160), np.float32)

@@ -109,8 +109,8 @@ class Frei0r:
     class ParamInfo(ctypes.Structure):
         _fields_ = [("name", ctypes.c_char_p), ("type", ctypes.c_int), ("explanation", ctypes.c_char_p)]
 
-    def __init__(self):
-        self.lib = ctypes.CDLL(os.path.join(FREI0R_DIR, "inkplay.so"))
+    def __init__(self, plugin="inkplay.so"):
+        self.lib = ctypes.CDLL(os.path.join(FREI0R_DIR, plugin))
         self.lib.f0r_construct.restype = ctypes.c_void_p
         self.lib.f0r_construct.argtypes = [ctypes.c_uint, ctypes.c_uint]
         self.lib.f0r_update.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_void_p, ctypes.c_void_p]
@@ -127,10 +127,22 @@ class Frei0r:
             out.append((info.name.decode(), info.type, info.explanation.decode()))
         return out
 
-    def update(self, instance, time, frame):
+    def update(self, instance, time, frame, second=None):
         out = np.zeros_like(frame)
-        self.lib.f0r_update(instance, time, frame.ctypes.data, out.ctypes.data)
+        if second is None:
+            self.lib.f0r_update(instance, time, frame.ctypes.data, out.ctypes.data)
+        else:
+            self.lib.f0r_update2.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_void_p, ctypes.c_void_p,
+                                             ctypes.c_void_p, ctypes.c_void_p]
+            self.lib.f0r_update2(instance, time, frame.ctypes.data, second.ctypes.data, None, out.ctypes.data)
         return out
+
+    def instance(self, config=None):
+        instance = self.lib.f0r_construct(W, H)
+        if config:
+            text = ctypes.c_char_p(str(config).encode())
+            self.lib.f0r_set_param_value(instance, ctypes.byref(text), 0)
+        return instance
 
 
 def rgba8(i):
@@ -183,3 +195,80 @@ def test_art_direction_is_refused_with_why_and_frames_pass_through(tmp, capfd):
     assert np.array_equal(host.update(instance, 0.0, frame), frame)
     host.lib.f0r_destruct(instance)
     assert "a frei0r filter is handed one RGBA frame: it cannot" in capfd.readouterr().err
+
+
+def band8(w=W, h=H):
+    """A band of ink across the whole frame."""
+    rgba = np.zeros((h, w, 4), np.uint8)
+    rgba[20:28, :, :3], rgba[20:28, :, 3] = (60, 80, 120), 255
+    return rgba
+
+
+def second_input(red):
+    """A second input whose R is `red` (per column), the rest 0."""
+    frame = np.zeros((H, W, 4), np.uint8)
+    frame[..., 0] = np.broadcast_to(np.asarray(red, np.uint8), (H, W))
+    return frame
+
+
+def test_the_map_transition_takes_maps_and_mattes_from_its_second_input(tmp):
+    host = Frei0r("inkplay_map.so")
+    info = Frei0r.ParamInfo()
+    (tmp / "map.txt").write_text("stepsPerFrame, 30\nmap waterAmount, second.R, 0.3, 3\n")
+    half = second_input(np.where(np.arange(W) < W // 2, 0, 255))
+    instance = host.instance(tmp / "map.txt")
+    out = [host.update(instance, t / 25, band8(), half) for t in range(4)][-1]
+    host.lib.f0r_destruct(instance)
+    inked = (out[..., 3] > 12).sum(axis=0)  # rows the ink reached, per column
+    assert inked[W // 2 + 4:-4].mean() > 1.3 * inked[4:W // 2 - 4].mean(), inked
+    # A second input at 255 everywhere: hi exactly, the filter's bits at waterAmount 3.
+    (tmp / "plain.txt").write_text("stepsPerFrame, 30\nwaterAmount, 3\n")
+    filter_host = Frei0r()
+    plain = filter_host.instance(tmp / "plain.txt")
+    expected = [filter_host.update(plain, t / 25, band8()) for t in range(3)][-1]
+    filter_host.lib.f0r_destruct(plain)
+    instance = host.instance(tmp / "map.txt")
+    mapped = [host.update(instance, t / 25, band8(), second_input(255)) for t in range(3)][-1]
+    host.lib.f0r_destruct(instance)
+    assert np.array_equal(mapped, expected)
+    # A matte from the second input: drier where its R is.
+    (tmp / "matte.txt").write_text("stepsPerFrame, 30\nwaterAmount, 3\nmatte waterAmount, second.R, 0.3\n")
+    instance = host.instance(tmp / "matte.txt")
+    matted = [host.update(instance, t / 25, band8(), half) for t in range(3)][-1]
+    host.lib.f0r_destruct(instance)
+    inked = (matted[..., 3] > 12).sum(axis=0)
+    assert inked[4:W // 2 - 4].mean() > 1.3 * inked[W // 2 + 4:-4].mean(), inked
+
+
+def test_the_map_transition_refuses_what_a_frame_cannot_carry(tmp, capfd):
+    host = Frei0r("inkplay_map.so")
+    for line, message in (("object waterAmount, hero*, 3", "object lines need a Cryptomatte"),
+                          ("map waterAmount, ctrl.R, 0.5, 4", "'ctrl.R': the inkplay_map transition's channels are")):
+        (tmp / "bad.txt").write_text(line + "\n")
+        instance = host.instance(tmp / "bad.txt")
+        frame = band8()
+        assert np.array_equal(host.update(instance, 0.0, frame, second_input(0)), frame)  # passed through
+        host.lib.f0r_destruct(instance)
+        assert message in capfd.readouterr().err
+
+
+def test_melt_runs_the_map_transition_with_a_second_track(tmp):
+    pattern = clip(tmp)
+    movie = str(tmp / "clip.mov")
+    p = subprocess.run(["ffmpeg", "-v", "error", "-nostdin", "-y", "-i", pattern, "-c:v", "qtrle", movie],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    results = {}
+    for name, colour in (("dry", "0x000000ff"), ("wet", "0xff0000ff")):
+        cfg = tmp / "map.txt"
+        cfg.write_text("stepsPerFrame, 6\nmap waterAmount, second.R, 0.3, 4\n")
+        args = ["melt", "-quiet", movie, "-track", "colour:" + colour, "out=%d" % (FRAMES - 1),
+                "-transition", "frei0r.inkplay_map", "a_track=0", "b_track=1", "config=" + str(cfg),
+                "-consumer", "avformat:" + str(tmp / (name + ".%04d.png")), "vcodec=png", "pix_fmt=rgba",
+                "real_time=0", "terminate_on_pause=1"]
+        p = subprocess.run(args, env=host_env(), capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+        assert p.returncode == 0, p.stderr
+        results[name] = frames(tmp, name)[-1]
+    # The second track's red reached the model: more water, the ink spreads further.
+    wet, dry = ((results[k][..., 3] > 0.05).sum() for k in ("wet", "dry"))
+    assert dry > 20 and wet > 1.2 * dry, (wet, dry)

@@ -235,8 +235,8 @@ def test_maps_given_with_a_deposit_direct_its_parameters_and_a_wrong_one_is_refu
     b.deposit(frame, maps={"lambda": np.full((40, 64), 0.5, np.float32)})
     a.step(), b.step()
     assert np.array_equal(a.render(), b.render())
-    with pytest.raises(inkplay.Error, match="'speedScale' takes no map; those that do: .*waterAmount"):
-        sim.deposit(frame, maps={"speedScale": ramp})
+    with pytest.raises(inkplay.Error, match="'q2' takes no map; those that do: .*waterAmount"):
+        sim.deposit(frame, maps={"q2": ramp})
     with pytest.raises(inkplay.Error, match=r"epsilonS must be an array of shape \(40, 64\)"):
         sim.deposit(frame, maps={"epsilonS": ramp[:, :10]})
     bad = ramp.copy()

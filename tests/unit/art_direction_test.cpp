@@ -178,7 +178,7 @@ TEST_CASE("map_lines_name_the_parameter_the_channel_and_the_limits_and_are_check
     CHECK(d.channels().size() == 3);  // ctrl.R, Z, alpha2.A
 
     for (auto [line, message] : std::vector<std::pair<std::string, std::string>>{
-             {"map speedScale, ctrl.R, 1, 1.5", "speedScale takes no value per site"},
+             {"map q2, ctrl.R, 0.1, 0.2", "q2 takes no value per site"},
              {"map waterAmount, ctrl.R, 0.5, 40", "hi 40: 40 is outside [0, 10]"},
              {"map waterAmount, ctrl.R, 0.5", "expected a channel, lo and hi"},
              {"map waterAmount, ctrl.#.exr:, 0.5, 4", "is not a channel"},
@@ -205,7 +205,7 @@ TEST_CASE("resolve_is_exact_at_the_ends_and_blends_by_coverage")
     frame.channels[{"", "ctrl.R"}] = c;
     frame.channels[{"", "m.A"}] = m;
     const auto planes = resolve(d, params, frame, 4, 1);
-    const image::Plane& e = planes.at("epsilonS");
+    const image::Plane& e = planes.values.at("epsilonS");
     CHECK(e.at(0, 0) == 0.001f);  // lo at 0, exactly
     CHECK(e.at(1, 0) == 0.009f);  // hi at 1, exactly
     CHECK(e.at(2, 0) == doctest::Approx(0.005f));
