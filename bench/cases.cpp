@@ -6,6 +6,7 @@
 #include "sim/carry.h"
 #include "sim/fast/kernels.h"
 #include "sim/paper.h"
+#include "sim/paper_blend.h"
 #include "sim/simulation.h"
 #include "sim/traffic.h"
 
@@ -346,7 +347,18 @@ std::vector<Result> direction_cases(int w, int h, int threads, bool quick)
     three.note = OIIO::Strutil::fmt::format("  (three maps: lambda, epsilonS, epsilonB: {:+.1f} % of the step, "
                                             "+{} B/site)",
                                             100.0 * (mapped / plain - 1.0), 3 * sizeof(float));
-    return {none, three};
+    // A paper per object (sim/paper_blend.h): once per frame, the shot's own paper and
+    // one object's blended by a coverage (accumulate; follow samples both first).
+    sim::State& st = sim.mutable_state();
+    st.own_paper = sim::PaperTextures{st.grain, st.alum, st.pinning, st.relief};
+    const std::vector<sim::PaperTextures> papers = {*st.own_paper};
+    std::vector<sim::PaperLayer> layers(1);
+    layers[0] = {0, ramp(0.f, 1.f)};
+    const double blend = time_per_step([&] { sim::blend_papers(st, papers, layers); }, 2, quick ? 1 : 3);
+    Result paper = make("direction", w, h, threads, blend, (4 + 4 + 1 + 4) * sizeof(float));  // (own, object, coverage -> state)
+    paper.note = OIIO::Strutil::fmt::format("  (a paper per object, blended once a frame: {:.1f} ms = {:.2f} fully "
+                                            "wet steps)", 1e3 * blend, blend / plain);
+    return {none, three, paper};
 }
 
 /// A case on a canvas whose state fits in the last-level cache: is the step waiting

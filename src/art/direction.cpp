@@ -131,7 +131,7 @@ Direction direction_of(const config::ParamSet& params)
         for (const bool object : {true, false}) {
             const auto& values = params.values((object ? "object " : "matte ") + def->name);
             for (size_t i = 0; i + 1 < values.size(); i += 2)
-                d.overrides.push_back({def->name, object, values[i], number(values[i + 1])});
+                d.overrides.push_back({def->name, object, values[i], number(values[i + 1]), "", ""});
         }
     }
     return d;

@@ -42,8 +42,11 @@ void blend_papers(State& st, const std::vector<PaperTextures>& papers, const std
             for (int t = 0; t < 4; ++t) {
                 float* v = target[t]->row(y);
                 const float* p = source[t]->row(y);
+                // v + c (p - v): v itself at c = 0, and p chosen at c = 1 (exact at both
+                // ends, as std::lerp, but branch-free: the row vectorises)
+#pragma GCC ivdep
                 for (int x = 0; x < st.width(); ++x)
-                    v[x] = std::lerp(v[x], p[x], c[x]);  // (exact where the coverage is 0 or 1)
+                    v[x] = c[x] >= 1.f ? p[x] : v[x] + c[x] * (p[x] - v[x]);
             }
         });
     }

@@ -66,7 +66,8 @@ def test_a_constant_map_gives_the_bits_of_the_plain_parameter(tmp):
     assert run(tmp / "c.exr", "-o", tmp / "plain.exr", *plain, *FLOAT)[0] == 0
     rc, _, err = run(tmp / "c.exr", "-o", tmp / "mapped.exr", *plain, "--map", "waterAmount=ctrl.R:0.5:3",
                      "--map", "epsilonS=ctrl.R:0:0.002", "--map", "lambda=ctrl.G:0.7:1", "--map",
-                     "epsilonB=ctrl.R:0:0.02", "--map", "glueAmount=ctrl.G:0.3:1", *FLOAT)
+                     "epsilonB=ctrl.R:0:0.02", "--map", "glueAmount=ctrl.G:0.3:1", "--map",
+                     "speedScale=ctrl.R:1:1.85", "--map", "omega=ctrl.G:1.3:1.9", *FLOAT)
     assert rc == 0, err
     assert np.array_equal(read_image(str(tmp / "plain.exr"))[0], read_image(str(tmp / "mapped.exr"))[0])
 
