@@ -212,6 +212,10 @@ public:
     void deposit(const py::object& image, const std::optional<std::string>& colorspace, bool premultiplied,
                  const std::optional<py::array>& velocity, const std::optional<py::dict>& maps)
     {
+        if (!art::direction_of(m_session->params()).empty())  // (never ignored in silence)
+            throw Error(ErrorKind::usage,
+                        "deposit: the shot's map, object and matte lines read channels and Cryptomattes of input "
+                        "files: deposit_file(path) reads them; deposit(frame) takes maps={parameter: array}");
         sim::FramePixels pixels;
         std::string from = colorspace.value_or("");
         if (py::hasattr(image, "get_pixels") && py::hasattr(image, "spec")) {  // an OpenImageIO.ImageBuf

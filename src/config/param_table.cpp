@@ -241,12 +241,12 @@ std::vector<ParamDef> make_table()
     // A paper per object (docs/art-direction.md "Papers per object"): a preset's
     // textures blended in by coverage, with its per-site parameters; no map (a paper is
     // a choice, not a number).
-    const std::vector<std::string> papers =
-        std::find_if(table.begin(), table.end(), [](const ParamDef& d) { return d.name == "paper"; })->choices;
-    table.push_back({"object paper", ParamType::overrides, 2, "", {}, papers, art,
+    const ParamDef paper_def =
+        *std::find_if(table.begin(), table.end(), [](const ParamDef& d) { return d.name == "paper"; });
+    table.push_back({"object paper", ParamType::overrides, 2, "", paper_def.range, paper_def.choices, art,
                      "a paper preset inside Cryptomatte objects: its textures and its per-site parameters, blended by "
                      "their coverage", {}, {}, false, "paper"});
-    table.push_back({"matte paper", ParamType::overrides, 2, "", {}, papers, art,
+    table.push_back({"matte paper", ParamType::overrides, 2, "", paper_def.range, paper_def.choices, art,
                      "a paper preset inside mattes given as channels (alpha2.A), blended by their coverage", {}, {},
                      false, "paper"});
     for (const std::string p : {"motion", "velocity"}) {

@@ -183,14 +183,16 @@ std::optional<sim::Carry> carry_between(const sim::FrameVectors* previous, const
         const float sign = forward_before ? 1.f : -1.f; // b + f = 0, or b - b_before = 0
         sim::parallel_for_index(size_t(h), [&](size_t yi) {
             const int y = int(yi);
-            for (int x = 0; x < w; ++x) {
-                const float bx = backward->dx.at(x, y), by = backward->dy.at(x, y);
-                const float ex = expected.dx.at(x, y), ey = expected.dy.at(x, y);
-                if (std::isnan(ex))
-                    continue; // from outside the canvas: the sampler leaves it fresh
+            const float *bxs = backward->dx.row(y), *bys = backward->dy.row(y);
+            const float *exs = expected.dx.row(y), *eys = expected.dy.row(y);
+            std::uint8_t* fresh = carry.fresh.row(y);
+#pragma GCC ivdep
+            for (int x = 0; x < w; ++x) {  // (branch-free: the row vectorises)
+                const float bx = bxs[x], by = bys[x], ex = exs[x], ey = eys[x];
                 const float mx = bx + sign * ex, my = by + sign * ey;
                 const float allowed = tolerance + 0.25f * std::sqrt(bx * bx + by * by);
-                carry.fresh.at(x, y) = mx * mx + my * my > allowed * allowed;
+                // NaN: from outside the canvas, where the sampler leaves it fresh anyway
+                fresh[x] = std::uint8_t(int(ex == ex) & int(mx * mx + my * my > allowed * allowed));
             }
         });
     }

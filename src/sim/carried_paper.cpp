@@ -1,5 +1,6 @@
 #include "sim/carried_paper.h"
 
+#include "common/error.h"
 #include "image/vector_clones.h"
 
 #include <algorithm>
@@ -60,13 +61,17 @@ bool any_above_zero(const Plane& p)
     return false;
 }
 
-/// One texture sampled along a row at the coordinates (px, py): bilinear, periodic
-/// (periodic_tap and sample written out so that the row vectorises into gathers).
+/// The four textures sampled along a row at the coordinates (px, py): bilinear,
+/// periodic (periodic_tap and sample written out so that the row vectorises into
+/// gathers); the taps are found once for all four (each texture's value is what
+/// sampling it alone gives, bit for bit).
 INKPLAY_VECTOR_CLONES
-void sample_row(const float* texture, std::int32_t stride, int tw, int th, const float* px, const float* py,
-                float* out, int width)
+void sample_row(const float* const texture[4], std::int32_t stride, int tw, int th, const float* px, const float* py,
+                float* const out[4], int width)
 {
     const float inv_tw = 1.f / float(tw), inv_th = 1.f / float(th);
+    const float *t0 = texture[0], *t1 = texture[1], *t2 = texture[2], *t3 = texture[3];
+    float *o0 = out[0], *o1 = out[1], *o2 = out[2], *o3 = out[3];
 #pragma GCC ivdep
     for (int x = 0; x < width; ++x) {
         const float fx0 = std::floor(px[x]), fy0 = std::floor(py[x]);
@@ -77,10 +82,16 @@ void sample_row(const float* texture, std::int32_t stride, int tw, int th, const
         y0 += y0 < 0 ? th : 0;
         const int x1 = x0 + 1 == tw ? 0 : x0 + 1, y1 = y0 + 1 == th ? 0 : y0 + 1;
         const float f = px[x] - fx0, g = py[x] - fy0;
-        const float a = texture[y0 * stride + x0], b = texture[y0 * stride + x1];
-        const float c = texture[y1 * stride + x0], d = texture[y1 * stride + x1];
-        const float top = a + f * (b - a), bottom = c + f * (d - c);
-        out[x] = top + g * (bottom - top);
+        const std::int32_t ia = y0 * stride + x0, ib = y0 * stride + x1, ic = y1 * stride + x0, id = y1 * stride + x1;
+        const auto bilinear = [&](const float* t) __attribute__((always_inline)) {
+            const float a = t[ia], b = t[ib], c = t[ic], d = t[id];
+            const float top = a + f * (b - a), bottom = c + f * (d - c);
+            return top + g * (bottom - top);
+        };
+        o0[x] = bilinear(t0);
+        o1[x] = bilinear(t1);
+        o2[x] = bilinear(t2);
+        o3[x] = bilinear(t3);
     }
 }
 
@@ -90,11 +101,15 @@ void sample_paper(const Carried& c, const PaperTextures& paper, const std::array
 {
     const Plane* source[4] = {&paper.grain, &paper.alum, &paper.pinning, &paper.relief};
     const int tw = paper.grain.width(), th = paper.grain.height(), width = c.paper_x.width();
+    for (const Plane* t : source)
+        if (t->width() != tw || t->height() != th || t->stride() != paper.grain.stride())
+            throw Error(ErrorKind::internal, "the paper's textures differ in size");
+    const float* const texture[4] = {source[0]->row(0), source[1]->row(0), source[2]->row(0), source[3]->row(0)};
     parallel_for_index(size_t(c.paper_x.height()), [&](size_t yi) {
         const int y = int(yi);
-        for (int t = 0; t < 4; ++t)
-            sample_row(source[t]->row(0), std::int32_t(source[t]->stride()), tw, th, c.paper_x.row(y),
-                       c.paper_y.row(y), target[t]->row(y), width);
+        float* const out[4] = {target[0]->row(y), target[1]->row(y), target[2]->row(y), target[3]->row(y)};
+        sample_row(texture, std::int32_t(paper.grain.stride()), tw, th, c.paper_x.row(y), c.paper_y.row(y), out,
+                   width);
     });
     if (!any_above_zero(c.fade))
         return;
@@ -122,43 +137,60 @@ void sample_paper(const Carried& c, const PaperTextures& paper, const std::array
 namespace {
 
 /// How far a one-sided difference (dx, dy) is from the scale k: the larger of
-/// |d|^2 / k^2 and its inverse (no square root, no logarithm: only compared).
-inline float distortion(float dx, float dy, float scale2)
+/// |d|^2 / k^2 and its inverse (no square root, no logarithm: only compared). Both
+/// sides computed, then chosen: branch-free, so that the rows vectorise.
+[[gnu::always_inline]] inline float distortion(float dx, float dy, float scale2)
 {
     const float length2 = dx * dx + dy * dy;
-    return length2 > scale2 ? length2 / scale2 : scale2 / std::max(length2, 1e-30f);
+    const float over = length2 / scale2, under = scale2 / (length2 < 1e-30f ? 1e-30f : length2);
+    return length2 > scale2 ? over : under;
 }
 
-/// The less distorted of two one-sided differences (a missing one is given as
-/// infinitely distorted by its caller).
-inline void less_distorted(float ax, float ay, float da, float bx, float by, float db, float& x, float& y)
+/// The singular values' stretch (paper_stretch), branch-free.
+[[gnu::always_inline]] inline float stretch_of(float dxdx, float dxdy, float dydx, float dydy, float scale)
 {
-    const bool first = da <= db;
-    x = first ? ax : bx;
-    y = first ? ay : by;
+    // Singular values of [[dxdx, dxdy], [dydx, dydy]] in closed form.
+    const float e = 0.5f * (dxdx + dydy), f = 0.5f * (dxdx - dydy);
+    const float g = 0.5f * (dydx + dxdy), hh = 0.5f * (dydx - dxdy);
+    const float q = std::sqrt(e * e + hh * hh), r = std::sqrt(f * f + g * g);
+    const float s1 = q + r, s2 = std::fabs(q - r);
+    const float stretched = s1 / scale, squeezed = s2 > 0.f ? scale / s2 : 1e30f;
+    const float v = (stretched < squeezed ? squeezed : stretched) - 1.f;  // (std::max's choice)
+    return (scale > 0.f) & !(s1 > 4.f * scale) ? v : 0.f;
 }
 
-/// paper_stretch of row y, each derivative the less distorted of the two one-sided
-/// differences at a site (at the canvas' edge, the one there and the next one in: a
-/// seam at the edge must not count as a stretch either). `rows_x`/`rows_y` are the
-/// coordinate rows lo, lo + 1, lo + 2 with lo = clamp(y - 1, 0, h - 3).
+/// The stretch at one site of a row: each derivative the less distorted of the two
+/// one-sided differences (`lo` -> lo + 1 and lo + 1 -> lo + 2 along the row; rows 0 -> 1
+/// and 1 -> 2 down).
+[[gnu::always_inline]] inline float stretch_at(const float* const rows_x[3], const float* const rows_y[3],
+                                               const float* px, const float* py, int x, int lo, float scale,
+                                               float scale2)
+{
+    const float bx = px[lo + 1] - px[lo], by = py[lo + 1] - py[lo];
+    const float fx = px[lo + 2] - px[lo + 1], fy = py[lo + 2] - py[lo + 1];
+    const bool forward = distortion(fx, fy, scale2) <= distortion(bx, by, scale2);
+    const float ax = forward ? fx : bx, ay = forward ? fy : by;
+    const float ux = rows_x[1][x] - rows_x[0][x], uy = rows_y[1][x] - rows_y[0][x];
+    const float gx = rows_x[2][x] - rows_x[1][x], gy = rows_y[2][x] - rows_y[1][x];
+    const bool down = distortion(gx, gy, scale2) <= distortion(ux, uy, scale2);
+    const float cx = down ? gx : ux, cy = down ? gy : uy;
+    return stretch_of(ax, cx, ay, cy, scale);
+}
+
+/// paper_stretch of row y (at the canvas' edge, the difference there and the next one
+/// in: a seam at the edge must not count as a stretch either). `rows_x`/`rows_y` are
+/// the coordinate rows lo, lo + 1, lo + 2 with lo = clamp(y - 1, 0, h - 3); w >= 3.
 INKPLAY_VECTOR_CLONES
 void stretch_row(const float* const rows_x[3], const float* const rows_y[3], int y_in_rows, float* out, int w,
                  float scale)
 {
     const float scale2 = scale * scale;
     const float *px = rows_x[y_in_rows], *py = rows_y[y_in_rows];
-    for (int x = 0; x < w; ++x) {
-        const int lo = std::clamp(x - 1, 0, w - 3);  // differences lo -> lo + 1 and lo + 1 -> lo + 2
-        const float bx = px[lo + 1] - px[lo], by = py[lo + 1] - py[lo];
-        const float fx = px[lo + 2] - px[lo + 1], fy = py[lo + 2] - py[lo + 1];
-        float ax, ay, cx, cy;
-        less_distorted(fx, fy, distortion(fx, fy, scale2), bx, by, distortion(bx, by, scale2), ax, ay);
-        const float ux = rows_x[1][x] - rows_x[0][x], uy = rows_y[1][x] - rows_y[0][x];
-        const float gx = rows_x[2][x] - rows_x[1][x], gy = rows_y[2][x] - rows_y[1][x];
-        less_distorted(gx, gy, distortion(gx, gy, scale2), ux, uy, distortion(ux, uy, scale2), cx, cy);
-        out[x] = paper_stretch(ax, cx, ay, cy, scale);
-    }
+    out[0] = stretch_at(rows_x, rows_y, px, py, 0, 0, scale, scale2);
+#pragma GCC ivdep
+    for (int x = 1; x < w - 1; ++x)
+        out[x] = stretch_at(rows_x, rows_y, px, py, x, x - 1, scale, scale2);
+    out[w - 1] = stretch_at(rows_x, rows_y, px, py, w - 1, w - 3, scale, scale2);
 }
 
 /// Where a frame's paper is stretched too far, fresh paper (the still world's) starts
@@ -212,8 +244,14 @@ void regenerate(State& st, const CarryRules& rules, Plane& stretch)
 void carry_coordinates(Carried& c, const Sampler& s, Plane& scratch)
 {
     const Affine& world = c.world;
+    // Where no fresh paper is fading in, the fade stays 0 (a warp of zeros) and the
+    // fresh paper's coordinates are the paper's own (each fade ends with paper = next,
+    // and both are carried alike): copies, not warps, until some site fades again.
+    const bool fading = any_above_zero(c.fade);
     for (auto [plane, along_x] :
          {std::pair{&c.paper_x, true}, {&c.paper_y, false}, {&c.next_x, true}, {&c.next_y, false}}) {
+        if (!fading && (plane == &c.next_x || plane == &c.next_y))
+            continue;
         const bool is_x = along_x; // (a copy: lambdas may not capture a structured binding before C++20)
         warp(*plane, scratch, s, 0.f);
         std::swap(*plane, scratch);
@@ -227,22 +265,20 @@ void carry_coordinates(Carried& c, const Sampler& s, Plane& scratch)
                     p.at(x, y) = float(is_x ? world.x(x, y) : world.y(x, y));
         });
     }
-    warp(c.fade, scratch, s, 0.f);
-    std::swap(c.fade, scratch);
+    if (fading) {
+        warp(c.fade, scratch, s, 0.f);
+        std::swap(c.fade, scratch);
+    } else {
+        c.next_x = c.paper_x;
+        c.next_y = c.paper_y;
+    }
 }
 
 } // namespace
 
 float paper_stretch(float dxdx, float dxdy, float dydx, float dydy, float scale)
 {
-    // Singular values of [[dxdx, dxdy], [dydx, dydy]] in closed form.
-    const float e = 0.5f * (dxdx + dydy), f = 0.5f * (dxdx - dydy);
-    const float g = 0.5f * (dydx + dxdy), hh = 0.5f * (dydx - dxdy);
-    const float q = std::sqrt(e * e + hh * hh), r = std::sqrt(f * f + g * g);
-    const float s1 = q + r, s2 = std::fabs(q - r);
-    if (!(scale > 0.f) || s1 > 4.f * scale)
-        return 0.f;
-    return std::max(s1 / scale, s2 > 0.f ? scale / s2 : 1e30f) - 1.f;
+    return stretch_of(dxdx, dxdy, dydx, dydy, scale);
 }
 
 void carry_paper(State& st, const Carry& carry, const CarryRules& rules, const Sampler& s, Plane& scratch)

@@ -243,3 +243,7 @@ def test_maps_given_with_a_deposit_direct_its_parameters_and_a_wrong_one_is_refu
     bad[3, 5] = 0.5
     with pytest.raises(inkplay.Error, match=r"epsilonS at \(5, 3\) is 0.5, outside \[0, 0.1\]"):
         sim.deposit(frame, maps={"epsilonS": bad})
+    # A shot whose config directs by channels is never deposited from an array in silence.
+    directed = inkplay.Simulation(64, 40, paper_dir=str(tmp), **{"object waterAmount": "hero*,3"})
+    with pytest.raises(inkplay.Error, match=r"deposit_file\(path\) reads them"):
+        directed.deposit(frame)
