@@ -209,6 +209,16 @@ std::optional<std::string> open_block(std::string_view inner, std::optional<Bloc
     return std::nullopt;
 }
 
+/// Adds pairs to an overrides entry (`object <name>`, `matte <name>`): a block's lines
+/// and the one-line forms of the same file add up in the file's order.
+std::optional<std::string> add_pairs(const ParamDef& def, const std::vector<std::string>& added,
+                                     const std::string& where, ParamSet& params)
+{
+    std::vector<std::string> pairs = params.values(def.name);
+    pairs.insert(pairs.end(), added.begin(), added.end());
+    return params.set(def, pairs, where);
+}
+
 /// One `parameter, value` line inside a block.
 void apply_block_line(Block& block, const std::string& key, const std::vector<std::string>& values, int number,
                       const std::string& where, ParamSet& params, std::vector<Diagnostic>& errors)
@@ -229,11 +239,7 @@ void apply_block_line(Block& block, const std::string& key, const std::vector<st
         errors.push_back({where, target->name, format("expected 1 value, found {}", values.size())});
         return;
     }
-    const ParamDef& def = *find_param(block.kind + " " + target->name);
-    std::vector<std::string> pairs = params.values(def.name);
-    pairs.push_back(block.name);
-    pairs.push_back(values[0]);
-    if (auto problem = params.set(def, pairs, where))
+    if (auto problem = add_pairs(*find_param(block.kind + " " + target->name), {block.name, values[0]}, where, params))
         errors.push_back({where, target->name, format("inside [{} {}]: {}", block.kind, block.name, *problem)});
 }
 
@@ -268,7 +274,8 @@ void read_config_text(std::istream& in, const std::string& path, ParamSet& param
         const std::string where = format("{}:{}", path, number);
         if (stripped.front() == '[') {
             if (stripped.back() != ']')
-                errors.push_back({where, std::string(stripped), "a block's line is [object NAME], [matte CHANNEL] or [shot]"});
+                errors.push_back(
+                    {where, std::string(stripped), "a block's line is [object NAME], [matte CHANNEL] or [shot]"});
             else if (auto problem = open_block(stripped.substr(1, stripped.size() - 2), block))
                 errors.push_back({where, "", *problem});
             continue;
@@ -282,11 +289,9 @@ void read_config_text(std::istream& in, const std::string& path, ParamSet& param
         }
         const ParamDef* def = find_param(key);
         if (def && def->type == ParamType::overrides && !params.values(def->name).empty()
-            && !first_line.count(normalize_key(def->name))) {  // after a block of this file: the pairs add up
-            std::vector<std::string> pairs = params.values(def->name);
-            pairs.insert(pairs.end(), values.begin(), values.end());
+            && !first_line.count(normalize_key(def->name))) {  // after a block of this file
             first_line.emplace(normalize_key(def->name), number);
-            if (auto problem = params.set(*def, pairs, where))
+            if (auto problem = add_pairs(*def, values, where, params))
                 errors.push_back({where, def->name, *problem});
             continue;
         }
