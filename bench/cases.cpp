@@ -6,6 +6,7 @@
 #include "sim/carry.h"
 #include "sim/fast/kernels.h"
 #include "sim/paper.h"
+#include "sim/palette_fit.h"
 #include "sim/paper_blend.h"
 #include "sim/simulation.h"
 #include "sim/traffic.h"
@@ -64,19 +65,20 @@ sim::InkParams bench_params()
 bool g_reference = false;  // --reference: the plain phases instead of the fast kernels
 int g_tile_height = 0;     // --tile-height: the full and stroke10 cases' tiles (0: the scheduler's)
 
-sim::Simulation wet_simulation(int w, int h, const std::function<bool(int, int)>& inside)
+sim::Simulation wet_simulation(int w, int h, const std::function<bool(int, int)>& inside,
+                               const sim::InkParams& params = bench_params(), sim::Channels channels = {})
 {
-    sim::Simulation sim(w, h, bench_params());
+    sim::Simulation sim(w, h, params, channels);
     sim.set_reference_path(g_reference);
     if (g_tile_height > 0)
         sim.set_tiling(sim::Simulation::kTileWidth, g_tile_height);
     sim.set_paper(sim::generate_paper(w, h, 1, sim::PaperRecipe{}));
-    sim::Stamp stamp(w, h);
+    sim::Stamp stamp(w, h, channels);
     tbb::parallel_for(0, h, [&](int y) {
         for (int x = 0; x < w; ++x) {
             const bool wet = inside(x, y);
             stamp.water.at(x, y) = wet ? 1.f : 0.f;
-            for (int c = 0; c < 5; ++c)
+            for (int c = 0; c < channels.count(); ++c)
                 stamp.conc[c].at(x, y) = wet ? 0.5f : 0.f;
         }
     });
@@ -314,6 +316,47 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
     return results;
 }
 
+/// Pigments' cost (docs/pigments.md): the fully wet HD step carrying N = 1, 3, 6 of a
+/// palette's pigments (their settling and lifting included), and today's C, M, Y without
+/// a palette, measured in turns so that the machine's drift falls on all.
+std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
+{
+    const char* library[] = {"french-ultramarine", "burnt-umber", "hansa-yellow",
+                             "quinacridone-rose", "cerulean-blue", "phthalo-green"};
+    struct Case {
+        int n;
+        bool palette;
+        double best = 1e30;
+    };
+    std::vector<Case> cases = {{3, false}, {1, true}, {3, true}, {6, true}};
+    std::vector<sim::Simulation> sims;
+    for (const Case& c : cases) {
+        sim::InkParams p = bench_params();
+        if (c.palette) {
+            auto palette = std::make_shared<sim::Palette>();
+            for (int i = 0; i < c.n; ++i)
+                palette->pigments.push_back(*sim::find_pigment(library[i]));
+            p.palette = palette;
+            p.pigment_rate = 0.5f;
+        }
+        sims.push_back(wet_simulation(w, h, [](int, int) { return true; }, p, sim::Channels{c.n}));
+    }
+    for (int round = 0; round < (quick ? 1 : 3); ++round)
+        for (size_t i = 0; i < cases.size(); ++i)
+            cases[i].best = std::min(cases[i].best, time_per_step([&] { sims[i].step(); }, 2, quick ? 1 : 3));
+    std::vector<Result> results;
+    for (const Case& c : cases) {
+        Result r = make("pigments", w, h, threads, c.best, sim::bytes_per_site_step(sim::Channels{c.n}, !g_reference));
+        r.note = c.palette ? OIIO::Strutil::fmt::format("  (N = {} of a palette: {:.2f} of C, M, Y's step; {} B/site held)",
+                                                         c.n, c.best / cases[0].best,
+                                                         sim::Simulation::bytes_per_site(sim::Channels{c.n}))
+                           : OIIO::Strutil::fmt::format("  (C, M, Y, no palette; {} B/site held)",
+                                                        sim::Simulation::bytes_per_site(sim::Channels{c.n}));
+        results.push_back(r);
+    }
+    return results;
+}
+
 /// Art direction's cost: the fully wet HD step with three parameters given per site
 /// (receptivity and both evaporations, ramps across the frame) against the same step
 /// with none, measured in turns so that the machine's drift falls on both.
@@ -402,6 +445,9 @@ std::vector<Result> run_cases(int threads, const Options& options, const std::st
             results.push_back(r);
     if (wanted("follow"))
         for (const Result& r : follow_cases(sw, sh, threads, quick))
+            results.push_back(r);
+    if (wanted("pigments"))
+        for (const Result& r : pigment_cases(sw, sh, threads, quick))
             results.push_back(r);
     if (wanted("direction"))
         for (const Result& r : direction_cases(sw, sh, threads, quick))

@@ -1,4 +1,6 @@
 #include "app/frame_sink.h"
+
+#include "app/ink_params.h"
 #include "image/pixels.h"
 
 #include "common/error.h"
@@ -14,7 +16,7 @@ namespace {
 /// A one-site state laid out as the shot's: what the AOVs are checked and counted on.
 sim::State probe_state(const config::ParamSet& params)
 {
-    sim::State probe(1, 1);
+    sim::State probe(1, 1, app::channels(params));
     if (params.text("temporal") == "follow")
         probe.carry_along();
     return probe;

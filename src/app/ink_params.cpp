@@ -1,5 +1,10 @@
 #include "app/ink_params.h"
 
+#include "common/error.h"
+#include "sim/palette_fit.h"
+
+#include <OpenImageIO/strutil.h>
+
 namespace inkplay::app {
 
 sim::InkParams ink_params(const config::ParamSet& ps)
@@ -36,7 +41,63 @@ sim::InkParams ink_params(const config::ParamSet& ps)
     p.boundary_trimming = ps.boolean("boundaryTrimming");
     p.trim_scale = r("trimScale");
     p.trim_bias = r("trimBias");
+    p.palette = palette(ps);
+    p.pigment_rate = r("pigmentRate");
     return p;
+}
+
+std::vector<sim::Pigment> own_pigments(const config::ParamSet& ps)
+{
+    const std::vector<std::string>& fields = ps.values("pigment");
+    std::vector<sim::Pigment> own;
+    for (size_t first = 0; first + 10 <= fields.size(); first += 10) {
+        auto number = [&](size_t i) { return float(OIIO::Strutil::stof(fields[first + i])); };
+        sim::Pigment p{sim::pigment_key(fields[first]),
+                       {number(1), number(2), number(3)},
+                       {number(4), number(5), number(6)},
+                       number(7),
+                       number(8),
+                       number(9)};
+        if (const std::string problem = sim::pigment_problem(p); !problem.empty())
+            throw Error(ErrorKind::config, ps.origin("pigment") + ": pigment " + fields[first] + ": " + problem);
+        for (const sim::Pigment& already : own)
+            if (already.name == p.name)
+                throw Error(ErrorKind::config, ps.origin("pigment") + ": pigment " + p.name + " is defined twice");
+        own.push_back(std::move(p));
+    }
+    return own;
+}
+
+std::shared_ptr<const sim::Palette> palette(const config::ParamSet& ps)
+{
+    const std::string names = ps.text("pigments");
+    if (OIIO::Strutil::strip(names).empty())
+        return nullptr;
+    auto palette = std::make_shared<sim::Palette>();
+    const std::vector<sim::Pigment> own = own_pigments(ps);
+    const std::string where = ps.origin("pigments") + ": pigments: ";
+    for (const std::string& name : OIIO::Strutil::splits(names, ",")) {
+        const std::string key = sim::pigment_key(OIIO::Strutil::strip(name));
+        const sim::Pigment* pigment = sim::find_pigment(key, own);
+        if (!pigment) {
+            std::string known;
+            for (const auto* list : {&own, &sim::published_pigments()})
+                for (const sim::Pigment& p : *list)
+                    known += (known.empty() ? "" : ", ") + p.name;
+            throw Error(ErrorKind::config, where + "no pigment '" + std::string(OIIO::Strutil::strip(name)) + "' (known: " + known + ")");
+        }
+        for (const sim::Pigment& already : palette->pigments)
+            if (already.name == pigment->name)
+                throw Error(ErrorKind::config, where + pigment->name + " is named twice");
+        palette->pigments.push_back(*pigment);
+    }
+    if (palette->pigments.size() > size_t(sim::Palette::kMaxPigments))
+        throw Error(ErrorKind::config, where + OIIO::Strutil::fmt::format("{} pigments; a palette holds at most {}",
+                                                                         palette->pigments.size(), sim::Palette::kMaxPigments));
+    const std::vector<double> paper = ps.reals("paperColour");
+    for (int c = 0; c < 3; ++c)
+        palette->paper[size_t(c)] = float(paper[size_t(c)]);
+    return palette;
 }
 
 sim::PaperRecipe paper_recipe(const config::ParamSet& ps)
@@ -72,7 +133,17 @@ sim::StampRules stamp_rules(const config::ParamSet& ps)
     rules.invert_alpha = ps.boolean("invertAlpha");
     rules.water_amount = float(ps.real("waterAmount"));
     rules.glue_amount = float(ps.real("glueAmount"));
+    if (const auto p = palette(ps))
+        rules.palette = std::make_shared<sim::PaletteTable>(*p);
     return rules;
+}
+
+sim::Channels channels(const config::ParamSet& ps)
+{
+    sim::Channels ch;
+    if (const auto p = palette(ps))
+        ch.pigments = int(p->pigments.size());
+    return ch;
 }
 
 }  // namespace inkplay::app

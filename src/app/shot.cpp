@@ -39,7 +39,7 @@ std::vector<sim::PaperTextures> object_papers(const config::ParamSet& params, in
 Shot::Shot(config::ParamSet params, int width, int height, const Setup& setup)
     : m_params(std::move(params)), m_rules(stamp_rules(m_params)), m_follow(m_params.text("temporal") == "follow"),
       m_carry_rules(carry_rules(m_params)), m_refresh_rate(float(m_params.real("refreshRate"))),
-      m_input_id(setup.input_id), m_simulation(width, height, ink_params(m_params))
+      m_input_id(setup.input_id), m_simulation(width, height, ink_params(m_params), channels(m_params))
 {
     Paper paper = setup_paper(m_params, width, height, setup.paper_dir, setup.save_textures, setup.strict);
     m_warnings = std::move(paper.warnings);
@@ -89,7 +89,7 @@ void Shot::deposit(const sim::FramePixels& pixels)
     if (w != width() || h != height())
         throw Error(ErrorKind::usage,
                     format("a frame of {}x{} cannot be deposited on a {}x{} simulation", w, h, width(), height()));
-    sim::Stamp stamp = sim::build_stamp(pixels, m_rules);
+    sim::Stamp stamp = sim::build_stamp(pixels, m_rules, m_simulation.state().channels);
     m_simulation.direct(pixels.site);  // (a copy: the pixels are the caller's)
     if (!m_object_papers.empty())
         sim::blend_papers(m_simulation.mutable_state(), m_object_papers, pixels.papers);

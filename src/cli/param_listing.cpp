@@ -2,10 +2,15 @@
 
 #include "art/direction.h"
 #include "config/presets.h"
+#include "sim/pigments.h"
+
+#include <OpenImageIO/strutil.h>
 
 #include <string>
 
 namespace inkplay::cli {
+
+using OIIO::Strutil::fmt::format;
 
 void print_param_table(std::FILE* out)
 {
@@ -43,6 +48,14 @@ void print_param_table(std::FILE* out)
                          values.empty() ? "(nothing: the table's defaults)" : values.c_str());
         }
     }
+    std::fprintf(out, "\nPigment library (for pigments; docs/pigments.md): Curtis et al. 1997's, then InkPlay's dyes\n"
+                      "  %-20s %-20s %-22s %7s %8s %11s\n",
+                 "name", "K (R G B)", "S (R G B)", "density", "staining", "granularity");
+    for (const sim::Pigment& p : sim::published_pigments())
+        std::fprintf(out, "  %-20s %-20s %-22s %7g %8g %11g\n", p.name.c_str(),
+                     format("{:g} {:g} {:g}", p.k[0], p.k[1], p.k[2]).c_str(),
+                     format("{:g} {:g} {:g}", p.s[0], p.s[1], p.s[2]).c_str(), double(p.density), double(p.staining),
+                     double(p.granularity));
 }
 
 void print_resolved(const config::ParamSet& params, std::FILE* out)

@@ -288,6 +288,11 @@ void read_config_text(std::istream& in, const std::string& path, ParamSet& param
             continue;
         }
         const ParamDef* def = find_param(key);
+        if (def && def->type == ParamType::records) {  // (each line one more record)
+            if (auto problem = add_pairs(*def, values, where, params))
+                errors.push_back({where, def->name, *problem});
+            continue;
+        }
         if (def && def->type == ParamType::overrides && !params.values(def->name).empty()
             && !first_line.count(normalize_key(def->name))) {  // after a block of this file
             first_line.emplace(normalize_key(def->name), number);
@@ -319,6 +324,11 @@ void apply_override(const std::string& assignment, ParamSet& params, std::vector
         return;
     }
     split_assignment(assignment, "=", key, values);
+    if (const ParamDef* def = find_param(key); def && def->type == ParamType::records) {
+        if (auto problem = add_pairs(*def, values, "--set", params))  // (each --set one more record)
+            errors.push_back({"--set", def->name, *problem});
+        return;
+    }
     apply_line(key, values, "--set", params, errors, "--set");
 }
 

@@ -58,7 +58,7 @@ bool is_choice(const ParamDef& def, const std::string& value)
 std::vector<ParamDef> make_table()
 {
     const std::string io = "Input and output", alpha = "Alpha (thesis 4.3.1)",
-                      colour = "Colour (OpenColorIO)", paper = "Paper (thesis 4.4)",
+                      colour = "Colour (OpenColorIO)", paper = "Paper (thesis 4.4)", pigment = "Pigments (Kubelka-Munk)",
                       flow = "Flow (thesis 3, 4.4)", pig = "Pigment (thesis 4.4.7, MoXi)",
                       fix = "Fixture (thesis 4.3.3, MoXi)", run = "Run",
                       moving = "Moving shots (docs/motion.md)", art = "Art direction (docs/art-direction.md)";
@@ -187,6 +187,19 @@ std::vector<ParamDef> make_table()
              "more than the fibres hold (pi = 1): the surface keeps a reservoir that feeds the flow, like a loaded brush"),
         real("glueAmount", "0.3", closed(0, 1), flow, "glue concentration of the deposited water",
              "twice theta: ink with binder (thesis 2.1), so fronts follow the pinning texture: toes"),
+        // --- Pigments (docs/pigments.md) ---
+        text("pigments", "", pigment,
+             "the palette a frame's colour is split into, rendered by Kubelka-Munk: up to 8 of the library's "
+             "pigments (inkplay -c lists them), comma-separated; empty: each colour channel is one ink (thesis eq. 6)"),
+        real("pigmentRate", "0.5", closed(0, 100), pigment,
+             "a palette's pigments settle out of wet paper at pigmentRate x density x (1 - height x granularity) a "
+             "step and lift off it at pigmentRate x density x (1 + (height - 1) x granularity) / staining (Curtis "
+             "1997 4.5); 0: only MoXi's fixture", "tuned by the granulation and lifting tests (docs/pigments.md)"),
+        {"pigment", ParamType::records, 10, "", closed(0, 1e4), {}, pigment,
+         "a pigment of the config's own, for `pigments` (one line each): name, K for R G B, S for R G B, density, "
+         "staining, granularity (Curtis 1997's quantities, docs/pigments.md)", {}, {}, false, {}},
+        real("paperColour", "1, 1, 1", closed(0, 1, "a reflectance"), pigment,
+             "the paper's reflectance (R, G, B) under a palette's pigments", {}, 3),
         // --- Run ---
         integer("simStepExit", "0", closed(0, 1e9, "a step count (a billion steps: years of a farm)"), run,
                 "steps to run; 0: through the last input frame, or 200 for a single image"),
@@ -401,8 +414,11 @@ std::string describe_syntax(const ParamDef& def)
     case ParamType::text: type = "<text>"; break;
     case ParamType::choice: type = "<choice>"; break;
     case ParamType::map:
-    case ParamType::overrides: break;
+    case ParamType::overrides:
+    case ParamType::records: break;
     }
+    if (def.type == ParamType::records)
+        return def.name + ", <name>, <K r>, <K g>, <K b>, <S r>, <S g>, <S b>, <density>, <staining>, <granularity>";
     if (def.type == ParamType::map)
         return def.name + ", <channel>, <lo>, <hi>[, <from>, <to>]";
     if (def.type == ParamType::overrides)
@@ -464,11 +480,43 @@ std::optional<std::string> validate_overrides(const ParamDef& def, const std::ve
     return std::nullopt;
 }
 
+/// Records of a name and numbers in the range (pigment: granularity at most 1, staining
+/// above 0 too).
+std::optional<std::string> validate_records(const ParamDef& def, const std::vector<std::string>& values)
+{
+    using OIIO::Strutil::fmt::format;
+    const size_t n = size_t(def.arity);
+    if (values.empty() || values.size() % n != 0)
+        return format("expected {} values (a name and {} numbers: {}), found {}", n, n - 1,
+                      describe_syntax(def).substr(def.name.size() + 2), values.size());
+    for (size_t first = 0; first < values.size(); first += n) {
+        if (values[first].empty())
+            return std::string("a record needs a name first");
+        for (size_t i = first + 1; i < first + n; ++i) {
+            double d;
+            if (!parse_double(values[i], d))
+                return format("{}: '{}' is not a number", values[first], values[i]);
+            if (!(d >= def.range.min && d <= def.range.max))
+                return format("{}: {} is outside {}", values[first], values[i], describe_range(def));
+        }
+        double staining = 0, granularity = 0;
+        parse_double(values[first + 8], staining);
+        parse_double(values[first + 9], granularity);
+        if (!(staining > 0))
+            return format("{}: staining {} must be above 0 (lifting divides by it)", values[first], values[first + 8]);
+        if (granularity > 1)
+            return format("{}: granularity {} is a share, at most 1", values[first], values[first + 9]);
+    }
+    return std::nullopt;
+}
+
 }  // namespace
 
 std::optional<std::string> validate(const ParamDef& def, const std::vector<std::string>& values)
 {
     using OIIO::Strutil::fmt::format;
+    if (def.type == ParamType::records)
+        return validate_records(def, values);
     if (def.type == ParamType::map)
         return validate_map(def, values);
     if (def.type == ParamType::overrides)
@@ -480,6 +528,7 @@ std::optional<std::string> validate(const ParamDef& def, const std::vector<std::
         case ParamType::text:
         case ParamType::map:
         case ParamType::overrides:
+        case ParamType::records:
             break;
         case ParamType::choice: {
             if (!is_choice(def, OIIO::Strutil::lower(v)))

@@ -15,7 +15,9 @@ namespace inkplay::config {
 /// `map` and `overrides` are art direction's (docs/art-direction.md): a map gives its
 /// target parameter a value per site from a channel (source, lo, hi[, from, to]); an
 /// overrides entry gives it a value inside mattes (pattern or channel, value, ...).
-enum class ParamType { real, integer, boolean, text, choice, map, overrides };
+/// `records`: each line adds one record of `arity` fields, a name and numbers (a
+/// config's own pigments), instead of replacing the value.
+enum class ParamType { real, integer, boolean, text, choice, map, overrides, records };
 
 struct Range {
     double min = -std::numeric_limits<double>::infinity();

@@ -10,6 +10,8 @@
 
 namespace inkplay::sim {
 
+struct Palette;
+
 struct SitePlanes;
 
 struct InkParams {
@@ -62,6 +64,10 @@ struct InkParams {
     const Plane* speed_scale_at = nullptr;
     float speed_scale_most = 0;  ///< the largest of speed_scale_at (how far advection can reach)
     std::shared_ptr<const SitePlanes> site;
+    /// The palette the ink is rendered by (Kubelka-Munk, palette_fit.h), one pigment per
+    /// carried pigment channel; null: each channel is one ink, thesis eq. 6.
+    std::shared_ptr<const Palette> palette;
+    float pigment_rate = 0;  ///< scales the palette's settling and lifting (pigment_exchange)
 };
 
 /// Row y of a directed parameter's plane, or null where the shot gives one value.

@@ -67,6 +67,12 @@ void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books);
 void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
 /// 8. Fixture (MoXi): flow pigment settles as the water leaves.
 void fixture(State& st, const InkParams& p, Tile tile);
+/// 8b. A palette's pigments settle and lift by their density, granularity and staining
+/// while the paper is wet (Curtis' adsorption and desorption, docs/pigments.md); the
+/// same code on both paths.
+void pigment_exchange(State& st, const InkParams& p, Tile tile);
+/// Whether pigment_exchange has anything to do (a palette, pigmentRate > 0).
+bool exchanges_pigment(const InkParams& p);
 /// The fraction of the pigment in play at a site that settles this step (MoXi's
 /// procedure, and the pigment of a drying film).
 float fixture_rate(float rho_prev, float rho, float glue, float evaporated, const InkParams& p);

@@ -2,6 +2,8 @@
 
 #include "common/error.h"
 #include "sim/exp_log.h"
+#include "sim/kubelka_munk.h"
+#include "sim/palette_fit.h"
 #include "sim/math.h"
 #include "sim/site_params.h"
 
@@ -45,6 +47,33 @@ void render_row(const float* const px[3], const float* const pf[3], const float*
     }
 }
 
+/// One row of a palette's render (docs/pigments.md): each pigment's amount at the site
+/// (what settled, what its water carries, what lies in the surface water), the layer
+/// they make together (their K and S summed by amount, Kubelka-Munk), over the paper.
+void render_palette_row(const State& st, const Palette& palette, int y, const InkParams& params,
+                        float* const out[4])
+{
+    const int n = int(palette.pigments.size());
+    const float *rho = st.rho.row(y), *s = st.s.row(y), *rho_trim = st.rho_trim.row(y), *grain = st.grain.row(y);
+    for (int x = 0; x < st.width(); ++x) {
+        const bool bare =
+            params.boundary_trimming && rho_trim[x] + params.trim_scale * (grain[x] + params.trim_bias) < 0.f;
+        float k[3] = {0.f, 0.f, 0.f}, sc[3] = {0.f, 0.f, 0.f};
+        for (int i = 0; i < n; ++i) {
+            const float amount =
+                bare ? 0.f : std::max(st.px[i].row(y)[x] + st.pf[i].row(y)[x] * rho[x] + st.ps[i].row(y)[x] * s[x], 0.f);
+            const Pigment& p = palette.pigments[size_t(i)];
+            for (int c = 0; c < 3; ++c) {
+                k[c] += amount * p.k[size_t(c)];
+                sc[c] += amount * p.s[size_t(c)];
+            }
+        }
+        for (int c = 0; c < 3; ++c)
+            out[c][x] = km::over(km::layer(k[c], sc[c], 1.f), palette.paper[size_t(c)]);
+        out[3][x] = 1.f;
+    }
+}
+
 }  // namespace
 
 Rendered render(const State& st, const InkParams& params)
@@ -54,6 +83,16 @@ Rendered render(const State& st, const InkParams& params)
     Rendered out;
     for (auto& p : out.rgba)
         p.allocate(width, height);  // every site is written below
+    if (params.palette) {
+        if (int(params.palette->pigments.size()) != ch.pigments)
+            throw Error(ErrorKind::internal, "a palette of another size than the pigments carried");
+        parallel_for_index(size_t(height), [&](size_t row) {
+            float* const rgba[4] = {out.rgba[0].row(int(row)), out.rgba[1].row(int(row)), out.rgba[2].row(int(row)),
+                                    out.rgba[3].row(int(row))};
+            render_palette_row(st, *params.palette, int(row), params, rgba);
+        });
+        return out;
+    }
     const std::vector<float> zeros(size_t(width), 0.f);
     parallel_for_index(size_t(height), [&](size_t row) {
         const int y = int(row);
@@ -79,17 +118,24 @@ const std::vector<std::string>& aov_names()
     // The first ten are thesis 4.2.3's number keys 0-9.
     static const std::vector<std::string> names = {"water", "velocity", "surface", "flow",   "fixture",    "glue",
                                                    "kappa", "grain",    "alum",    "pinning", "height", "evaporation",
-                                                   "motion",  "direction"};
+                                                   "motion",  "direction",  "pigments"};
     return names;
 }
 
 Aov aov(const State& st, const std::string& name, const InkParams* params)
 {
     const Channels ch = st.channels;
-    auto pigments = [&](const std::vector<Plane>& planes, Aov a) {
+    // A pigment's channel: its name in a palette (docs/pigments.md), else C, M, Y, P3 ...
+    // (an AOV of a probe state, without parameters, has the same count of them).
+    auto pigment_name = [&](int c) {
         const char* names[] = {"C", "M", "Y"};
+        if (params && params->palette && c < int(params->palette->pigments.size()))
+            return params->palette->pigments[size_t(c)].name;
+        return c < 3 ? std::string(names[c]) : std::string("P").append(std::to_string(c));
+    };
+    auto pigments = [&](const std::vector<Plane>& planes, Aov a) {
         for (int c = 0; c < ch.pigments; ++c) {
-            a.channels.push_back(c < 3 ? std::string(names[c]) : std::string("P").append(std::to_string(c)));
+            a.channels.push_back(pigment_name(c));
             a.planes.push_back(&planes[c]);
         }
         return a;
@@ -104,6 +150,15 @@ Aov aov(const State& st, const std::string& name, const InkParams* params)
         return pigments(st.pf, {name, {}, {}});
     if (name == "fixture")
         return pigments(st.px, {name, {}, {}});
+    if (name == "pigments") {  // each pigment, what settled and what its water carries
+        Aov a{name, {}, {}, {}};
+        for (int c = 0; c < ch.pigments; ++c)
+            for (auto [what, planes] : {std::pair{".fixed", &st.px}, {".flow", &st.pf}}) {
+                a.channels.push_back(pigment_name(c) + what);
+                a.planes.push_back(&(*planes)[size_t(c)]);
+            }
+        return a;
+    }
     if (name == "glue")
         return {name, {"Y"}, {&st.pf[ch.glue()]}};
     if (name == "kappa")

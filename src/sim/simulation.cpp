@@ -230,6 +230,8 @@ void Simulation::reference_phases()
     for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
     std::swap(st.pf, m_scratch.pf);
     for_tiles(m_active, [&](Tile tile, TileBooks&) { fixture(st, p, tile); });
+    if (exchanges_pigment(p))
+        for_tiles(m_active, [&](Tile tile, TileBooks&) { pigment_exchange(st, p, tile); });
 }
 
 void Simulation::fused_phases()
@@ -258,14 +260,16 @@ void Simulation::fused_phases()
         // Every tile row at once; then the rows they hold back (fast/kernels.h).
         parallel_for_index(m_rows.size(), [&](size_t r) { fast::advect_fixture_in_place(st, p, m_rows[r], m_row_edges); });
         parallel_for_index(m_rows.size(), [&](size_t r) { fast::fixture_kept_rows(st, p, m_rows[r], m_row_edges); });
-        return;
+    } else {
+        m_scratch.need_pigment(m_state.width(), m_state.height(), m_state.channels);
+        for_tiles(m_active, [&](Tile tile, TileBooks&) {
+            fast::advect(st, p, m_scratch, tile);
+            fast::fixture(st, m_scratch.pf, p, tile);
+        });
+        std::swap(st.pf, m_scratch.pf);
     }
-    m_scratch.need_pigment(m_state.width(), m_state.height(), m_state.channels);
-    for_tiles(m_active, [&](Tile tile, TileBooks&) {
-        fast::advect(st, p, m_scratch, tile);
-        fast::fixture(st, m_scratch.pf, p, tile);
-    });
-    std::swap(st.pf, m_scratch.pf);
+    if (exchanges_pigment(p))
+        for_tiles(m_active, [&](Tile tile, TileBooks&) { pigment_exchange(st, p, tile); });
 }
 
 void Simulation::stream_in_place()

@@ -1,5 +1,6 @@
 #include "sim/stamp.h"
 
+#include "common/error.h"
 #include "sim/math.h"
 #include "sim/planes.h"
 
@@ -96,14 +97,28 @@ Stamp build_stamp(const FramePixels& frame, const StampRules& rules, Channels ch
         float* per_water = per_water_row.data();
         for (int x = 0; x < w; ++x)
             per_water[x] = water[x] > 0.f ? a[x] / water[x] : 0.f;
-        for (int c = 0; c < 3 && c < ch.pigments; ++c) {
-            const float* rgb = frame.rgb[c].row(y);
-            float* conc = stamp.conc[c].row(y);
-            for (int x = 0; x < w; ++x)
-                conc[x] = clampf(1.f - rgb[x], 0.f, 1.f) * per_water[x];
+        if (rules.palette) {
+            // The palette's amounts that show the pixel's colour (docs/pigments.md).
+            const int n = rules.palette->pigments();
+            if (n != ch.pigments)
+                throw Error(ErrorKind::internal, "a palette of another size than the pigments carried");
+            const float *r = frame.rgb[0].row(y), *g = frame.rgb[1].row(y), *b = frame.rgb[2].row(y);
+            float amounts[Palette::kMaxPigments];
+            for (int x = 0; x < w; ++x) {
+                rules.palette->amounts({r[x], g[x], b[x]}, amounts);
+                for (int c = 0; c < n; ++c)
+                    stamp.conc[c].row(y)[x] = amounts[c] * per_water[x];
+            }
+        } else {
+            for (int c = 0; c < 3 && c < ch.pigments; ++c) {
+                const float* rgb = frame.rgb[c].row(y);
+                float* conc = stamp.conc[c].row(y);
+                for (int x = 0; x < w; ++x)
+                    conc[x] = clampf(1.f - rgb[x], 0.f, 1.f) * per_water[x];
+            }
+            for (int c = 3; c < ch.pigments; ++c)  // pigments past CMY: none in a frame
+                std::fill(stamp.conc[c].row(y), stamp.conc[c].row(y) + w, 0.f);
         }
-        for (int c = 3; c < ch.pigments; ++c)  // pigments past CMY: none in a frame
-            std::fill(stamp.conc[c].row(y), stamp.conc[c].row(y) + w, 0.f);
         float* glue = stamp.conc[ch.glue()].row(y);
         if (frame.glue) {
             const float* layer = frame.glue->row(y);

@@ -5,6 +5,7 @@
 
 #include "sim/channels.h"
 #include "sim/motion_field.h"
+#include "sim/palette_fit.h"
 #include "sim/paper_blend.h"
 #include "sim/site_params.h"
 #include "sim/planes.h"
@@ -56,6 +57,9 @@ struct StampRules {
     bool invert_alpha = false;
     float water_amount = 1.f;                 ///< water per unit of alpha
     float glue_amount = 0.f;                  ///< glue concentration of deposited water
+    /// A palette's fit (palette_fit.h): a pixel deposits the amounts of the palette's
+    /// pigments that show its colour, instead of C = 1 - R per channel.
+    std::shared_ptr<const PaletteTable> palette;
 };
 
 /// The alpha a frame deposits with, after the thesis' rules.

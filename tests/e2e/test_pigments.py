@@ -1,0 +1,158 @@
+"""Pigments (docs/pigments.md, issue #8): a palette's colours rendered by Kubelka-Munk,
+and the effects of each pigment's granularity and staining, on the real binary."""
+import numpy as np
+import pytest
+
+from conftest import disc, read_image, run, write_image
+
+# Two pigments alike but for one property (K and S of Curtis' French Ultramarine).
+BLUE = "0.86, 0.86, 0.06, 0.005, 0.005, 0.09"
+OWN = {
+    "flat-blue": BLUE + ", 0.01, 3.1, 0",
+    "granular-blue": BLUE + ", 0.01, 3.1, 0.9",
+    "staining-blue": BLUE + ", 0.01, 9, 0",
+    "lifting-blue": BLUE + ", 0.01, 1, 0",
+}
+
+
+def config(folder, *lines):
+    path = folder / "pigments.txt"
+    path.write_text("".join("pigment, %s, %s\n" % kv for kv in OWN.items()) + "".join(l + "\n" for l in lines))
+    return path
+
+
+def square(size, side, rgb, alpha=1.0):
+    img = np.zeros((size, size, 4), np.float32)
+    lo, hi = (size - side) // 2, (size + side) // 2
+    img[lo:hi, lo:hi, :3] = rgb
+    img[lo:hi, lo:hi, 3] = alpha
+    return img
+
+
+def layer(px, spec, name):
+    return px[..., list(spec.channelnames).index(name)]
+
+
+def density(px):
+    """Optical density over white of the premultiplied output (-log10 of the mean
+    reflectance of the three channels)."""
+    a = px[..., 3:4]
+    over_white = px[..., :3] + (1 - a)
+    return -np.log10(np.clip(over_white.mean(axis=2), 1e-4, 1))
+
+
+def test_a_palette_renders_the_input_colour_by_kubelka_munk(tmp):
+    # A flat patch of a colour the dyes can show, while still wet (no flow yet to
+    # move it): the output over white is the input colour.
+    write_image(str(tmp / "patch.exr"), square(64, 40, (0.6, 0.35, 0.2)), dtype="float")
+    rc, _, err = run(tmp / "patch.exr", "-o", tmp / "dye.#.exr", "--set", "simStepExit=1", "--set",
+                     "pigments=dye-cyan, dye-magenta, dye-yellow", "--set", "outputColorSpace=ACEScg",
+                     "--set", "inputColorSpace=ACEScg")
+    assert rc == 0, err
+    px, _ = read_image(str(tmp / "dye.0001.exr"))
+    over_white = px[32, 32, :3] + (1 - px[32, 32, 3])  # (premultiplied: alpha is the ink's coverage)
+    assert np.allclose(over_white, (0.6, 0.35, 0.2), atol=0.01), over_white
+
+
+def test_unknown_and_bad_pigments_are_named(tmp):
+    write_image(str(tmp / "in.tif"), square(32, 16, (0.3, 0.3, 0.8)))
+    rc, _, err = run(tmp / "in.tif", "-o", tmp / "o.#.exr", "--set", "pigments=french-ultramarine, unobtainium")
+    assert rc == 78 and "no pigment 'unobtainium'" in err and "french-ultramarine" in err, err
+    bad = tmp / "bad.txt"
+    bad.write_text("pigment, mud, 0, 0, 0, 0, 0, 0, 0.01, 1, 0\npigment, grit, 1, 1, 1, 0, 0, 0, 0.01, 1, 1.5\n")
+    rc, _, err = run(bad, tmp / "in.tif", "-o", tmp / "o.#.exr", "--set", "pigments=mud")
+    assert rc == 78 and "bad.txt:2" in err and "granularity 1.5" in err, err
+    bad.write_text("pigment, mud, 0, 0, 0, 0, 0, 0, 0.01, 1, 0\n")
+    rc, _, err = run(bad, tmp / "in.tif", "-o", tmp / "o.#.exr", "--set", "pigments=mud")
+    assert rc == 78 and "bad.txt:1: pigment mud" in err and "neither absorbs nor scatters" in err, err
+
+
+def dried_wash(tmp, pigment, *sets, steps=4000, name=None):
+    name = name or pigment
+    write_image(str(tmp / "wash.tif"), square(160, 120, (0.3, 0.35, 0.75)))
+    args = [config(tmp), tmp / "wash.tif", "-o", tmp / (name + ".#.exr"), "-q", "--set", "simStepExit=1", "--set",
+            "stepsPerFrame=%d" % steps, "--set", "pigments=" + pigment, "--aov", "height,water,fixture,flow"]
+    for s in sets:
+        args += ["--set", s]
+    rc, _, err = run(*args)
+    assert rc == 0, err
+    return read_image(str(tmp / (name + ".0001.exr")))
+
+
+@pytest.mark.parametrize("paper", ["sized-xuan", "cold-press"])
+def test_granulating_pigment_settles_in_the_papers_valleys(tmp, paper):
+    # (On xuan papers the height is the fibres' density, on cold-press a felt.)
+    r = {}
+    for pigment in ("flat-blue", "granular-blue"):
+        px, spec = dried_wash(tmp, pigment, "paper=" + paper)
+        assert layer(px, spec, "water.Y").max() == 0  # dried
+        core = (slice(40, 120), slice(40, 120))
+        d, height = density(px)[core].ravel(), layer(px, spec, "height.Y")[core].ravel()
+        r[pigment] = np.corrcoef(d, height)[0, 1]
+    print(paper, r)
+    assert abs(r["flat-blue"]) < 0.1  # granularity 0: the paper's height does not show
+    assert r["granular-blue"] < -0.4  # 0.9: the pigment lies in the valleys
+
+
+def test_staining_pigment_stays_and_the_rest_lifts_when_rewetted(tmp):
+    # The fixed share while the wash is wet: larger for the staining pigment.
+    share = {}
+    for pigment in ("staining-blue", "lifting-blue"):
+        px, spec = dried_wash(tmp, pigment, steps=300, name=pigment + "-wet")
+        fixed = layer(px, spec, "fixture.%s" % pigment).sum()
+        flowing = (layer(px, spec, "flow.%s" % pigment) * layer(px, spec, "water.Y")).sum()
+        share[pigment] = fixed / (fixed + flowing)
+    print("fixed share while wet", share)
+    assert share["staining-blue"] > 1.2 * share["lifting-blue"]
+    # A dried wash, then a stamp of clear water over its middle: the non-staining
+    # pigment is lifted and carried out toward the water's rim; without lifting
+    # (MoXi's fixture alone) nothing leaves. Measured: the share of the dried pigment
+    # inside the water's stamp (4 px in from its edge) that left it.
+    size = 160
+    wash = square(size, 120, (0.3, 0.35, 0.75))
+    water = np.zeros((size, size, 4), np.float32)
+    water[..., :3] = 1.0  # white: no pigment
+    water[..., 3] = disc(size, size, size / 2, size / 2, 30)
+    write_image(str(tmp / "rewet.0001.tif"), wash)
+    write_image(str(tmp / "rewet.0002.tif"), water)
+    moved = {}
+    for pigment, rate in (("staining-blue", "0.5"), ("lifting-blue", "0.5"), ("lifting-blue", "0")):
+        out = tmp / ("%s-%s.#.exr" % (pigment, rate))
+        rc, _, err = run(config(tmp), tmp / "rewet.#.tif", "-o", out, "-q", "--set", "stepsPerFrame=4000", "--set",
+                         "pigments=" + pigment, "--set", "pigmentRate=" + rate, "--aov", "fixture,water")
+        assert rc == 0, err
+        first, spec = read_image(str(out).replace("#", "0001"))
+        second, _ = read_image(str(out).replace("#", "0002"))
+        assert layer(second, spec, "water.Y").max() == 0
+        a, b = layer(first, spec, "fixture.%s" % pigment), layer(second, spec, "fixture.%s" % pigment)
+        inside = disc(size, size, size / 2, size / 2, 26) > 0.5
+        moved[(pigment, rate)] = 1 - b[inside].sum() / a[inside].sum()
+    print("share of the dried pigment the clear water carried away", moved)
+    assert abs(moved[("lifting-blue", "0")]) < 1e-3  # MoXi's fixture alone never lifts
+    assert moved[("lifting-blue", "0.5")] > 0.3
+    assert moved[("lifting-blue", "0.5")] > 2 * moved[("staining-blue", "0.5")]
+
+
+def test_a_palette_shot_is_the_same_for_any_thread_count_and_chunking_and_refuses_another_palette(tmp):
+    for n in (1, 2, 3):
+        img = square(64, 30, (0.3, 0.35, 0.75))
+        img[20 + 4 * n:40, 10:50, :3] = (0.7, 0.4, 0.2)  # two colours: the mix's optics
+        write_image(str(tmp / ("s.%04d.tif" % n)), img)
+    common = ["-q", "--set", "stepsPerFrame=40", "--set", "pigments=french-ultramarine, burnt-umber, hansa-yellow",
+              "--aov", "pigments"]
+    runs = {"one": ["--threads", "1"], "two": ["--threads", "2"]}
+    for name, extra in runs.items():
+        rc, _, err = run(tmp / "s.#.tif", "-o", tmp / (name + ".#.exr"), *common, *extra)
+        assert rc == 0, err
+    rc, _, err = run(tmp / "s.#.tif", "-o", tmp / "c.#.exr", "--frames", "1-2", "--checkpoint-every", "1", *common)
+    assert rc == 0, err
+    rc, _, err = run(tmp / "s.#.tif", "-o", tmp / "c.#.exr", "--frames", "3", "--resume", *common)
+    assert rc == 0, err
+    frames = {name: read_image(str(tmp / (name + ".0003.exr")))[0] for name in ("one", "two", "c")}
+    assert np.array_equal(frames["one"], frames["two"])
+    assert np.array_equal(frames["one"], frames["c"])
+    _, spec = read_image(str(tmp / "one.0003.exr"))
+    assert "pigments.burnt-umber.fixed" in spec.channelnames and "pigments.hansa-yellow.flow" in spec.channelnames
+    rc, _, err = run(tmp / "s.#.tif", "-o", tmp / "c.#.exr", "--frames", "3", "--resume", "-q", "--set",
+                     "stepsPerFrame=40", "--set", "pigments=cerulean-blue", "--aov", "pigments")
+    assert rc == 78 and "pigments=french-ultramarine" in err and "cerulean-blue" in err, err
