@@ -1,4 +1,6 @@
 #include "sim/math.h"
+#include "sim/palette_fit.h"
+#include "sim/pigment_exchange.h"
 #include "sim/phases.h"
 
 #include <algorithm>
@@ -32,6 +34,8 @@ void fixture(State& st, const InkParams& p, Tile tile)
 {
     const int nc = st.channels.count();
     const int alpha = st.channels.alpha();
+    ExchangeRates rates[Palette::kMaxPigments];
+    const int exchanged = exchange_rates(p, rates);
     for (int y = tile.y0; y < tile.y1; ++y) {
         const float* rho = st.rho.row(y);
         const float* rho_prev = st.rho_prev.row(y);
@@ -60,6 +64,8 @@ void fixture(State& st, const InkParams& p, Tile tile)
                     fixed += settled;  // h counts matter (pigment, glue), not coverage
             }
             h[x] += fixed;
+            for (int c = 0; c < exchanged; ++c)
+                exchange_site(rho[x], st.relief.row(y)[x], rates[c], st.pf[c].row(y)[x], st.px[c].row(y)[x], h[x]);
             // MoXi's boundary trimming remembers how much water reached each site.
             float& trim = st.rho_trim.row(y)[x];
             trim = std::max(trim, rho[x]);

@@ -65,14 +65,9 @@ void stream(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
 void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books);
 /// 7. Pigment advection (eq. 14-15 and MoXi's hindrance) into scratch.pf.
 void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
-/// 8. Fixture (MoXi): flow pigment settles as the water leaves.
+/// 8. Fixture (MoXi): flow pigment settles as the water leaves; then a palette's
+/// pigments settle and lift by their own rates (pigment_exchange.h).
 void fixture(State& st, const InkParams& p, Tile tile);
-/// 8b. A palette's pigments settle and lift by their density, granularity and staining
-/// while the paper is wet (Curtis' adsorption and desorption, docs/pigments.md); the
-/// same code on both paths.
-void pigment_exchange(State& st, const InkParams& p, Tile tile);
-/// Whether pigment_exchange has anything to do (a palette, pigmentRate > 0).
-bool exchanges_pigment(const InkParams& p);
 /// The fraction of the pigment in play at a site that settles this step (MoXi's
 /// procedure, and the pigment of a drying film).
 float fixture_rate(float rho_prev, float rho, float glue, float evaporated, const InkParams& p);

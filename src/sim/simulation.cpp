@@ -230,8 +230,6 @@ void Simulation::reference_phases()
     for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
     std::swap(st.pf, m_scratch.pf);
     for_tiles(m_active, [&](Tile tile, TileBooks&) { fixture(st, p, tile); });
-    if (exchanges_pigment(p))
-        for_tiles(m_active, [&](Tile tile, TileBooks&) { pigment_exchange(st, p, tile); });
 }
 
 void Simulation::fused_phases()
@@ -268,8 +266,6 @@ void Simulation::fused_phases()
         });
         std::swap(st.pf, m_scratch.pf);
     }
-    if (exchanges_pigment(p))
-        for_tiles(m_active, [&](Tile tile, TileBooks&) { pigment_exchange(st, p, tile); });
 }
 
 void Simulation::stream_in_place()

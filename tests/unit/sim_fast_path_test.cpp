@@ -2,11 +2,14 @@
 // plane of the state, bit for bit, over scenes that reach every branch.
 
 #include "sim_helpers.h"
+#include "sim/palette_fit.h"
 
 #include <doctest/doctest.h>
 
 #include <cstring>
 #include <functional>
+#include <memory>
+#include <tuple>
 #include <string>
 
 using namespace inkplay;
@@ -200,6 +203,48 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
                 [&](sim::Simulation& s, int step) {
                     if (step == 0)
                         s.deposit(disc_stamp_with(channels, 70, 45, 30, 22, 10, 2.5f));
+                },
+                false, channels);
+        }
+    }
+    SUBCASE("a palette's pigments settling and lifting: three (the fused loops), two and six, then clear water")
+    {
+        const char* library[] = {"french-ultramarine", "burnt-umber", "hansa-yellow",
+                                 "quinacridone-rose", "cerulean-blue", "phthalo-green"};
+        for (auto [pigments, rate, directed] : {std::tuple{3, 0.5f, false}, {3, 60.f, true}, {2, 0.5f, false},
+                                                {6, 60.f, false}}) {
+            CAPTURE(pigments);
+            CAPTURE(rate);
+            CAPTURE(directed);
+            const sim::Channels channels{pigments};
+            sim::InkParams p = defaults;
+            auto palette = std::make_shared<sim::Palette>();
+            for (int i = 0; i < pigments; ++i)
+                palette->pigments.push_back(*sim::find_pigment(library[i]));
+            p.palette = palette;
+            p.pigment_rate = rate;  // (60: the rates clamp at 1)
+            check_scene(
+                p, 61, 47, 120,
+                [&](sim::Simulation& s, int step) {
+                    if (step == 0) {
+                        s.deposit(disc_stamp_with(channels, 61, 47, 26, 22, 10, 2.5f));
+                        if (directed) {  // the fixture's rates per site: the directed fused loop
+                            sim::SitePlanes planes;
+                            for (auto* plane : {&planes.mu, &planes.xi, &planes.eta}) {
+                                *plane = image::Plane(61, 47);
+                                for (int y = 0; y < 47; ++y)
+                                    for (int x = 0; x < 61; ++x)
+                                        (*plane)->at(x, y) = 0.01f * float(1 + (x + y) % 7);
+                            }
+                            s.direct(std::move(planes));
+                        }
+                    }
+                    if (step == 50) {  // clear water over the drying disc: lifting
+                        sim::Stamp water = disc_stamp_with(channels, 61, 47, 32, 24, 8, 2.f);
+                        for (int c = 0; c < pigments; ++c)
+                            water.conc[size_t(c)].fill(0.f);
+                        s.deposit(water);
+                    }
                 },
                 false, channels);
         }

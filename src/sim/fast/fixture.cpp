@@ -1,5 +1,7 @@
 #include "sim/fast/kernels.h"
 #include "sim/math.h"
+#include "sim/palette_fit.h"
+#include "sim/pigment_exchange.h"
 
 #include <algorithm>
 #include <utility>
@@ -54,12 +56,16 @@ namespace {
 }
 
 /// fixture_row for the default ink's constituents: one loop, each site's rate and
-/// settled amount in registers; Directed: the rates from their planes (art direction).
-template <bool Directed>
+/// settled amount in registers; Directed: the rates from their planes (art direction);
+/// Exchange: a palette's three pigments then settle and lift (pigment_exchange.h).
+template <bool Directed, bool Exchange>
 [[gnu::always_inline]] inline void fixture_sites(State& st, const InkParams& p, int y, int x0, int x1,
-                                                 const float* const* flow_in, float* const* flow_out)
+                                                 const float* const* flow_in, float* const* flow_out,
+                                                 const ExchangeRates* rates)
 {
     constexpr int NC = kDefaultConstituents, glue = Channels{}.glue(), alpha = Channels{}.alpha();
+    constexpr int pigments = Channels{}.pigments;
+    const float* relief = st.relief.row(y);
     const float mu = p.mu, xi = p.xi, eta = p.eta;
     const float* mu_row = Directed ? p.mu_at->row(y) : nullptr;
     const float* xi_row = Directed ? p.xi_at->row(y) : nullptr;
@@ -92,6 +98,10 @@ template <bool Directed>
             fixed = select(c != alpha, fixed + moved, fixed);  // h counts matter (pigment, glue), not coverage
         });
         settled(on, fixed, rho[x], h[x], trim[x]);
+        if constexpr (Exchange)
+            each_constituent<pigments>([&](auto c) __attribute__((always_inline)) {
+                exchange_site(rho[x], relief[x], rates[c], out[c][x], px[c][x], h[x]);
+            });
     }
 }
 
@@ -116,12 +126,20 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
         return;
     }
     const bool directed = p.mu_at || p.xi_at || p.eta_at;
+    ExchangeRates rates[Palette::kMaxPigments];
+    const int exchanged = exchange_rates(p, rates);
     if (nc == kDefaultConstituents && directed && p.mu_at && p.xi_at && p.eta_at) {
-        fixture_sites<true>(st, p, y, x0, x1, flow_in, flow_out);
+        if (exchanged)
+            fixture_sites<true, true>(st, p, y, x0, x1, flow_in, flow_out, rates);
+        else
+            fixture_sites<true, false>(st, p, y, x0, x1, flow_in, flow_out, rates);
         return;
     }
     if (nc == kDefaultConstituents && !directed) {
-        fixture_sites<false>(st, p, y, x0, x1, flow_in, flow_out);
+        if (exchanged)
+            fixture_sites<false, true>(st, p, y, x0, x1, flow_in, flow_out, rates);
+        else
+            fixture_sites<false, false>(st, p, y, x0, x1, flow_in, flow_out, rates);
         return;
     }
     // (other constituent counts, or some of the rates directed: the rates per site
@@ -172,6 +190,15 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
 #pragma GCC ivdep
         for (int j = 0; j < n; ++j)
             settled(active[j] != 0, fixed[j], rho[b0 + j], h[b0 + j], trim[b0 + j]);
+        for (int c = 0; c < exchanged; ++c) {
+            float* pf_out = flow_out[c] + b0;
+            float* px = st.px[c].row(y) + b0;
+            const float* relief = st.relief.row(y) + b0;
+            const ExchangeRates r = rates[c];
+#pragma GCC ivdep
+            for (int j = 0; j < n; ++j)
+                exchange_site(rho[b0 + j], relief[j], r, pf_out[j], px[j], h[b0 + j]);
+        }
     }
 }
 
