@@ -60,7 +60,8 @@ const Exposed kExposed[] = {
     {"boundaryTrimming"}};
 constexpr int kExposedCount = int(sizeof kExposed / sizeof kExposed[0]);
 constexpr int kConfigParam = 0;  // then the exposed ones, from index 1, then the paper
-constexpr int kPaperParam = 1 + kExposedCount;  // last: hosts that pass parameters by position keep theirs
+constexpr int kPaperParam = 1 + kExposedCount;  // after them: hosts that pass parameters by position keep theirs
+constexpr int kPigmentsParam = 2 + kExposedCount;  // (added later than the paper: last)
 
 const inkplay::config::ParamDef& def_of(int exposed)
 {
@@ -139,6 +140,13 @@ struct Instance {
     int width = 0, height = 0;
     std::string config;                                  ///< a thesis config file, or ""
     std::string paper;                                   ///< a paper preset, or "" (the config's or default)
+    std::string pigments;                                ///< a palette (docs/pigments.md), or "" (the config's)
+
+    /// The text parameter at a frei0r index (config, paper, pigments), else nullptr.
+    std::string* text_param(int index)
+    {
+        return index == kConfigParam ? &config : index == kPaperParam ? &paper : index == kPigmentsParam ? &pigments : nullptr;
+    }
     std::optional<double> values[kExposedCount];         ///< set by the host, 0..1
     std::unique_ptr<inkplay::app::Shot> session;         ///< made at the first frame
     inkplay::art::Direction direction;                   ///< the mixer's maps and mattes
@@ -162,6 +170,8 @@ struct Instance {
         }
         if (!paper.empty())
             out.push_back("paper=" + paper);
+        if (!pigments.empty())
+            out.push_back("pigments=" + pigments);
         return out;
     }
 
@@ -256,7 +266,7 @@ void f0r_get_plugin_info(f0r_plugin_info_t* info)
     info->frei0r_version = FREI0R_MAJOR_VERSION;
     info->major_version = 0;
     info->minor_version = 1;
-    info->num_params = 2 + kExposedCount;
+    info->num_params = 3 + kExposedCount;
     info->explanation = kMixer ? "Ink and watercolour on absorbent paper (MoXi lattice-Boltzmann model), directed: "
                                  "the first input's alpha deposits ink, the second's channels (second.R .. second.A) "
                                  "feed the config's map and matte lines"
@@ -276,6 +286,13 @@ void f0r_get_param_info(f0r_param_info_t* info, int index)
         info->name = "paper";
         info->type = F0R_PARAM_STRING;
         info->explanation = "the paper: xuan, sized-xuan (default), cold-press, hot-press or blank";
+        return;
+    }
+    if (index == kPigmentsParam) {
+        info->name = "pigments";
+        info->type = F0R_PARAM_STRING;
+        info->explanation = "a palette the colours are split into, rendered by Kubelka-Munk, e.g. \"french-ultramarine, "
+                            "burnt-umber\" (inkplay -c lists the library); empty: the thesis' ink";
         return;
     }
     const int i = index - 1;
@@ -301,9 +318,9 @@ void f0r_destruct(f0r_instance_t instance) { delete static_cast<Instance*>(insta
 void f0r_set_param_value(f0r_instance_t instance, f0r_param_t param, int index)
 {
     auto* in = static_cast<Instance*>(instance);
-    if (index == kConfigParam || index == kPaperParam) {
+    if (std::string* text_param = in->text_param(index)) {
         const char* text = *static_cast<f0r_param_string*>(param);
-        std::string& value = index == kConfigParam ? in->config : in->paper;
+        std::string& value = *text_param;
         if (value != (text ? text : "")) {
             value = text ? text : "";
             in->restart();
@@ -323,8 +340,8 @@ void f0r_set_param_value(f0r_instance_t instance, f0r_param_t param, int index)
 void f0r_get_param_value(f0r_instance_t instance, f0r_param_t param, int index)
 {
     auto* in = static_cast<Instance*>(instance);
-    if (index == kConfigParam || index == kPaperParam) {
-        *static_cast<f0r_param_string*>(param) = const_cast<char*>((index == kConfigParam ? in->config : in->paper).c_str());
+    if (std::string* text_param = in->text_param(index)) {
+        *static_cast<f0r_param_string*>(param) = const_cast<char*>(text_param->c_str());
         return;
     }
     const int i = index - 1;

@@ -133,6 +133,7 @@ sim::StampRules stamp_rules(const config::ParamSet& ps)
     rules.invert_alpha = ps.boolean("invertAlpha");
     rules.water_amount = float(ps.real("waterAmount"));
     rules.glue_amount = float(ps.real("glueAmount"));
+    rules.dry_brush_water = float(ps.real("dryBrushWater"));
     if (const auto p = palette(ps))
         rules.palette = std::make_shared<sim::PaletteTable>(*p);
     return rules;

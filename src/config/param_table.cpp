@@ -185,6 +185,9 @@ std::vector<ParamDef> make_table()
         real("baseMask", "0.1", closed(0, 1), flow, "receptivity of soaked paper (published 0.1)"),
         real("waterAmount", "2.5", closed(0, 10), flow, "water a fully opaque input pixel deposits",
              "more than the fibres hold (pi = 1): the surface keeps a reservoir that feeds the flow, like a loaded brush"),
+        real("dryBrushWater", "0", closed(0, 10), flow,
+             "dry-brush (Curtis 1997): a brush carrying waterAmount below this touches only the paper's peaks, "
+             "of height >= 1 - waterAmount / dryBrushWater (see --aov height); 0: off"),
         real("glueAmount", "0.3", closed(0, 1), flow, "glue concentration of the deposited water",
              "twice theta: ink with binder (thesis 2.1), so fronts follow the pinning texture: toes"),
         // --- Pigments (docs/pigments.md) ---

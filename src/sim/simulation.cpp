@@ -169,6 +169,19 @@ void Simulation::deposit(const Stamp& stamp)
 {
     if (stamp.width() != m_state.width() || stamp.height() != m_state.height())
         throw Error(ErrorKind::internal, "stamp size differs from the simulation");
+    if (stamp.dry_brush_height > 0.f) {  // dry-brush: nothing lands in the paper's valleys
+        Stamp touched = stamp;
+        touched.dry_brush_height = 0.f;
+        parallel_for_index(size_t(m_state.height()), [&](size_t yi) {
+            const int y = int(yi);
+            const float* height = m_state.relief.row(y);
+            float* water = touched.water.row(y);
+            for (int x = 0; x < m_state.width(); ++x)
+                water[x] = height[x] >= stamp.dry_brush_height ? water[x] : 0.f;
+        });
+        deposit(touched);
+        return;
+    }
     if (m_rescan)
         scan_for_water();
     for (auto& b : m_books)

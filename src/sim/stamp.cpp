@@ -132,6 +132,8 @@ Stamp build_stamp(const FramePixels& frame, const StampRules& rules, Channels ch
         std::copy(per_water, per_water + w, stamp.conc[ch.alpha()].row(y));
     });
     stamp.velocity = frame.velocity;
+    if (rules.dry_brush_water > 0.f)
+        stamp.dry_brush_height = std::clamp(1.f - rules.water_amount / rules.dry_brush_water, 0.f, 1.f);
     return stamp;
 }
 

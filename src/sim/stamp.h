@@ -25,6 +25,9 @@ struct Stamp {
     Plane water;               ///< water to deposit before the receptivity mask
     std::vector<Plane> conc;   ///< concentration of each constituent in that water
     std::optional<std::array<Plane, 2>> velocity;  ///< per-site velocity (scaled units)
+    /// Dry-brush (Curtis et al. 1997): above 0, the brush touches the paper only where
+    /// its height is at least this; elsewhere nothing lands.
+    float dry_brush_height = 0.f;
 };
 
 /// A frame as the colour pipeline hands it over: unpremultiplied RGB in the
@@ -60,6 +63,9 @@ struct StampRules {
     /// A palette's fit (palette_fit.h): a pixel deposits the amounts of the palette's
     /// pigments that show its colour, instead of C = 1 - R per channel.
     std::shared_ptr<const PaletteTable> palette;
+    /// Dry-brush: a brush carrying waterAmount below this touches only the paper's
+    /// peaks, those of height >= 1 - waterAmount / dryBrushWater (0: off).
+    float dry_brush_water = 0.f;
 };
 
 /// The alpha a frame deposits with, after the thesis' rules.

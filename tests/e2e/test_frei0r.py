@@ -121,7 +121,7 @@ class Frei0r:
 
     def params(self):
         out = []
-        for i in range(13):
+        for i in range(14):  # config, the 11 exposed, paper, pigments
             info = self.ParamInfo()
             self.lib.f0r_get_param_info(ctypes.byref(info), i)
             out.append((info.name.decode(), info.type, info.explanation.decode()))
@@ -155,7 +155,8 @@ def test_parameters_come_from_the_table_with_their_ranges():
     omega = dict((n, e) for n, _, e in params)["omega"]
     assert "relaxation" in omega.lower() and "0.05..1.95" in omega and "default 1.3" in omega
     assert dict((n, t) for n, t, _ in params)["boundaryTrimming"] == 0  # F0R_PARAM_BOOL
-    assert params[12][0] == "paper" and params[12][1] == 4 and "hot-press" in params[12][2]  # last: positions kept
+    assert params[12][0] == "paper" and params[12][1] == 4 and "hot-press" in params[12][2]  # positions kept
+    assert params[13][0] == "pigments" and params[13][1] == 4 and "Kubelka-Munk" in params[13][2]
 
 
 def test_the_paper_parameter_picks_the_paper():
@@ -168,6 +169,22 @@ def test_the_paper_parameter_picks_the_paper():
         frames[paper] = [host.update(instance, t / 25, rgba8(t)) for t in range(3)][-1]
         host.lib.f0r_destruct(instance)
     assert not np.array_equal(frames[b"xuan"], frames[b"hot-press"])
+
+
+def test_the_pigments_parameter_picks_a_palette():
+    host = Frei0r()
+    frames = {}
+    for palette in (b"", b"french-ultramarine", b"burnt-umber"):
+        instance = host.lib.f0r_construct(W, H)
+        text = ctypes.c_char_p(palette)
+        host.lib.f0r_set_param_value(instance, ctypes.byref(text), 13)
+        frames[palette] = [host.update(instance, t / 25, rgba8(t)) for t in range(3)][-1].astype(int)
+        host.lib.f0r_destruct(instance)
+    inked = frames[b""][..., 3] > 128
+    blue, umber = frames[b"french-ultramarine"][inked], frames[b"burnt-umber"][inked]
+    assert (blue[:, 2] - blue[:, 0]).mean() > 20  # ultramarine: blue over white
+    assert (umber[:, 0] - umber[:, 2]).mean() > 20  # umber: red-brown
+    assert not np.array_equal(frames[b""], frames[b"french-ultramarine"])
 
 
 def test_a_seek_backwards_restarts_and_the_same_time_repeats_the_frame():

@@ -247,3 +247,27 @@ def test_maps_given_with_a_deposit_direct_its_parameters_and_a_wrong_one_is_refu
     directed = inkplay.Simulation(64, 40, paper_dir=str(tmp), **{"object waterAmount": "hero*,3"})
     with pytest.raises(inkplay.Error, match=r"deposit_file\(path\) reads them"):
         directed.deposit(frame)
+
+
+def test_a_palette_from_python_gives_the_clis_frames_and_its_pigments_as_arrays(tmp):
+    paths = shot(tmp, 2)
+    palette = "french-ultramarine, burnt-umber"
+    rc, _, err = run(tmp / "s.#.tif", "-o", tmp / "cli.#.exr", "--set", "stepsPerFrame=3", "--set",
+                     "outputDataType=float", "--set", "pigments=" + palette, "-q")
+    assert rc == 0, err
+    sim = inkplay.Simulation(64, 48, paper_dir=str(tmp), pigments=palette, **SETTINGS)
+    for i, path in enumerate(paths, start=1):
+        sim.deposit(as_float(path))
+        sim.step()
+        sim.write(str(tmp / ("py.%04d.exr" % i)))
+    for i in (1, 2):
+        cli, _ = read_image(str(tmp / ("cli.%04d.exr" % i)))
+        py, _ = read_image(str(tmp / ("py.%04d.exr" % i)))
+        assert np.array_equal(cli, py), i
+    pigments = sim.aov("pigments")  # per pigment: settled amount, flowing concentration
+    assert pigments.shape == (48, 64, 4)
+    fixed_blue, flow_blue = pigments[..., 0], pigments[..., 1]
+    assert np.array_equal(fixed_blue, sim.aov("fixture")[..., 0])
+    assert (fixed_blue + flow_blue).max() > 0 and pigments[..., 2:].max() > 0  # both pigments there
+    with pytest.raises(Exception, match="no pigment 'mud'"):
+        inkplay.Simulation(16, 16, pigments="mud")
