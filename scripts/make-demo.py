@@ -61,6 +61,21 @@ def write_rgba(path, img):
     out.close()
 
 
+def write_exr(path, img, channels):
+    """A float EXR with the channels named (a water layer for the backrun), the same
+    bytes on every run."""
+    h, w, n = img.shape
+    spec = oiio.ImageSpec(w, h, n, "float")
+    spec.channelnames = channels
+    spec.attribute("compression", "zip")
+    spec.attribute("DateTime", STAMP)
+    out = oiio.ImageOutput.create(path)
+    if not out or not out.open(path, spec):
+        sys.exit("make-demo: cannot write " + path + ": " + oiio.geterror())
+    out.write_image(np.ascontiguousarray(img, np.float32))
+    out.close()
+
+
 def coloured(alpha, colour):
     img = np.zeros(alpha.shape + (4,), np.float32)
     for c in range(3):
@@ -71,8 +86,8 @@ def coloured(alpha, colour):
 
 def make_gallery(folder):
     """dab.tif (a loaded brush dab, a little elongated), stroke_NN.tif (a horizontal
-    stroke, its new coverage a frame) and wet_NN.tif (a wash, then a warmer colour
-    dropped into it while wet, frame 20)."""
+    stroke, its new coverage a frame), wet_NN.tif (a wash, then a warmer colour
+    dropped into it while wet, frame 20) and bloom_NN.exr (a wash, then clear water)."""
     n = 256
     yy, xx = np.mgrid[0:n, 0:n].astype(np.float32)
     a = np.clip(28 - np.sqrt(((xx - 128) / 1.6) ** 2 + (yy - 128) ** 2) + 0.5, 0, 1)
@@ -90,6 +105,14 @@ def make_gallery(folder):
     write_rgba(os.path.join(folder, "wet_01.tif"), coloured(wash, (0.55, 0.62, 0.75)))
     drop = np.clip(22 - np.sqrt((xx - 150) ** 2 + (yy - 110) ** 2) + 0.5, 0, 1)
     write_rgba(os.path.join(folder, "wet_20.tif"), coloured(drop, (0.70, 0.35, 0.20)))
+    # A backrun (docs/pigments.md): a blue wash, then (frame 2) a drop of clear water
+    # carrying much water (its EXR water layer) while the wash is still damp.
+    square = np.zeros((n, n), np.float32)
+    square[48:208, 48:208] = 1
+    write_exr(os.path.join(folder, "bloom_01.exr"), coloured(square, (0.3, 0.35, 0.75)), ["R", "G", "B", "A"])
+    clear = np.clip(16 - np.sqrt((xx - 128) ** 2 + (yy - 128) ** 2) + 0.5, 0, 1)
+    white = np.dstack([clear, clear, clear, clear, clear * 10])  # (premultiplied, as EXR is: white)
+    write_exr(os.path.join(folder, "bloom_02.exr"), white, ["R", "G", "B", "A", "water.Y"])
 
 
 def main():

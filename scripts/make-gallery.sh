@@ -42,12 +42,33 @@ drop fringe0
 drop fringe1 --set varsigma=0.3 --set gamma=0.9
 scripts/preview.sh docs/images/fringe.png "$work/fringe0.exr" "$work/fringe1.exr"
 
+# Pigments (docs/pigments.md): granulation, a backrun, dry-brush.
+pigments() {
+  # Granulation: the wash dried in ultramarine without its granularity (left) and as
+  # Curtis has it (0.91, right), on cold-press.
+  local own=$g/pigments.txt
+  last smooth $own $g/wet_01.tif --set simStepExit=1 --set stepsPerFrame=3000 --set paper=cold-press --set pigments=smooth-ultramarine
+  last granular $own $g/wet_01.tif --set simStepExit=1 --set stepsPerFrame=3000 --set paper=cold-press --set pigments=french-ultramarine
+  scripts/preview.sh docs/images/granulation.png "$work/smooth.exr" "$work/granular.exr"
+  # A backrun: clear water with much water dropped into the wash 500 steps later, dried
+  # (left the thesis ink, right ultramarine).
+  last bloom $g/bloom_01.exr --set stepsPerFrame=500 --set simStepExit=10
+  last bloom-blue $g/bloom_01.exr --set stepsPerFrame=500 --set simStepExit=10 --set pigments=french-ultramarine
+  scripts/preview.sh docs/images/backrun.png "$work/bloom.exr" "$work/bloom-blue.exr"
+  # Dry-brush on cold-press: the dab with a dry brush (waterAmount 0.3, left) and a
+  # loaded one (2.5, right), dryBrushWater 1.
+  drop dry0 --set paper=cold-press --set dryBrushWater=1 --set waterAmount=0.3
+  drop dry1 --set paper=cold-press --set dryBrushWater=1
+  scripts/preview.sh docs/images/dry-brush.png "$work/dry0.exr" "$work/dry1.exr"
+}
+
 # The dark rim: boundary evaporation 0 (left), the default 0.02, and 0.05 (right).
 drop rim0 --set epsilonB=0
 drop rim1
 drop rim2 --set epsilonB=0.05
 scripts/preview.sh docs/images/rim.png "$work/rim0.exr" "$work/rim1.exr" "$work/rim2.exr"
 
+pigments
 echo "make-gallery: wrote $(ls docs/images | tr '\n' ' ')"
 
 # A moving shot (README "Moving shots"): the Blender scene of the tests, 24 frames, the

@@ -66,7 +66,7 @@ def test_water_dropped_into_a_drying_wash_makes_a_backrun(tmp, palette):
     write_image(str(tmp / "b.0001.exr"), wash, dtype="float")
     write_image(str(tmp / "b.0002.exr"), drop, dtype="float", channels=["R", "G", "B", "A", "water.Y"])
     rc, _, err = run(tmp / "b.#.exr", "-o", tmp / "o.#.exr", "-q", "--set", "stepsPerFrame=500", "--set",
-                     "simStepExit=5000", "--set", "pigments=" + palette, "--aov", "water")
+                     "simStepExit=10", "--set", "pigments=" + palette, "--aov", "water")
     assert rc == 0, err
     px, spec = read_image(sorted(glob.glob(str(tmp / "o.*.exr")))[-1])
     assert layer(px, spec, "water.Y").max() == 0  # dried
