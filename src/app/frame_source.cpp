@@ -1,5 +1,6 @@
 #include "app/frame_source.h"
 
+#include "app/ink_params.h"
 #include "common/error.h"
 #include "motion/vectors.h"
 
@@ -55,6 +56,7 @@ FrameSource::FrameSource(const config::ParamSet& params, const color::ColorPipel
 {
     m_read.layer = params.text("inputLayer");
     m_read.part = int(params.integer("inputPart"));
+    m_palette = palette(params);
     auto vectors = [&](const std::string& prefix) -> std::optional<Vectors> {
         auto c = motion::convention_of(params, prefix);
         if (!c)
@@ -70,6 +72,34 @@ FrameSource::FrameSource(const config::ParamSet& params, const color::ColorPipel
     for (const art::ChannelRef& c : m_direction.channels())
         if (!c.sequence.empty() && !m_direction_sequences.count(c.sequence))
             m_direction_sequences.emplace(c.sequence, io::parse_input(c.sequence));
+}
+
+const std::vector<std::string>& FrameSource::pigment_channels(const std::string& file) const
+{
+    static const std::vector<std::string> none;
+    if (!m_palette)
+        return none;
+    std::lock_guard lock(m_channels_mutex);
+    if (!m_pigment_channels) {
+        const io::FrameHeader header = io::read_header(file, m_read);
+        std::vector<std::string> channels(m_palette->pigments.size());
+        bool any = false;
+        for (const std::string& name : header.channels) {
+            if (name.rfind("pigment.", 0) != 0)
+                continue;
+            const std::string key = sim::pigment_key(name.substr(8));
+            size_t i = 0;
+            while (i < channels.size() && m_palette->pigments[i].name != key)
+                ++i;
+            if (i == channels.size())
+                throw Error(ErrorKind::config, file + ": channel " + name + " names no pigment of the palette (pigments = "
+                                                   + m_params.text("pigments") + ")");
+            channels[i] = name;
+            any = true;
+        }
+        m_pigment_channels = any ? channels : std::vector<std::string>{};
+    }
+    return *m_pigment_channels;
 }
 
 std::vector<std::string> FrameSource::direction_names(const std::string& file) const
@@ -183,6 +213,12 @@ sim::FramePixels FrameSource::read(const std::string& path, int number, int widt
             *first = options.extra_channels.size();
             options.extra_channels.insert(options.extra_channels.end(), names.begin(), names.end());
         }
+    // A frame's own pigment amounts (pigment.<name>), which win over its colour's fit.
+    const size_t pigment_first = options.extra_channels.size();
+    const std::vector<std::string>& pigments = pigment_channels(path);
+    for (const std::string& name : pigments)
+        if (!name.empty())
+            options.extra_channels.push_back(name);
     const size_t direction_first = options.extra_channels.size();
     for (const std::string& name : direction_names(path))
         options.extra_channels.push_back(name);
@@ -211,6 +247,8 @@ sim::FramePixels FrameSource::read(const std::string& path, int number, int widt
     pixels.alpha = std::move(raw.alpha);
     pixels.water = std::move(raw.water);
     pixels.glue = std::move(raw.glue);
+    for (size_t i = 0, next = pigment_first; i < pigments.size(); ++i)
+        pixels.pigments.push_back(pigments[i].empty() ? sim::Plane(raw.width, raw.height) : std::move(raw.extra[next++]));
     return pixels;
 }
 

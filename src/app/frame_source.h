@@ -48,6 +48,8 @@ public:
     InputDescription describe_input(const std::string& path, int number) const;
 
 private:
+    std::shared_ptr<const sim::Palette> m_palette;
+    mutable std::optional<std::vector<std::string>> m_pigment_channels;
     /// Vectors of one kind (motion or velocity): their convention, the sequence they are
     /// in (or the input frames), their channels (found in the first file read).
     struct Vectors {
@@ -57,6 +59,10 @@ private:
         std::vector<std::string> names(const std::string& file) const;
         std::string file_for(const std::string& input, int number) const;
     };
+    /// Per palette pigment, its `pigment.<name>` channel in the frames ("" for none),
+    /// found in the first file read; empty when the frames carry none (the colour is
+    /// fitted). A `pigment.*` channel of no palette pigment is an Error naming it.
+    const std::vector<std::string>& pigment_channels(const std::string& file) const;
     sim::FrameVectors read_vectors(const Vectors& v, const std::string& input, int number, int width, int height,
                                    io::RawFrame* raw, size_t first) const;
 

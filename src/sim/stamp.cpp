@@ -97,7 +97,17 @@ Stamp build_stamp(const FramePixels& frame, const StampRules& rules, Channels ch
         float* per_water = per_water_row.data();
         for (int x = 0; x < w; ++x)
             per_water[x] = water[x] > 0.f ? a[x] / water[x] : 0.f;
-        if (rules.palette) {
+        if (!frame.pigments.empty()) {
+            // The frame's own amounts (premultiplied) in its water.
+            if (int(frame.pigments.size()) != ch.pigments)
+                throw Error(ErrorKind::internal, "a frame's pigments differ in number from the pigments carried");
+            for (int c = 0; c < ch.pigments; ++c) {
+                const float* amount = frame.pigments[size_t(c)].row(y);
+                float* conc = stamp.conc[size_t(c)].row(y);
+                for (int x = 0; x < w; ++x)
+                    conc[x] = water[x] > 0.f ? std::max(amount[x], 0.f) / water[x] : 0.f;
+            }
+        } else if (rules.palette) {
             // The palette's amounts that show the pixel's colour (docs/pigments.md).
             const int n = rules.palette->pigments();
             if (n != ch.pigments)

@@ -49,6 +49,10 @@ struct FramePixels {
     /// The other directed parameters' values per site, for the steps after this
     /// frame's deposit (SiteParams).
     SitePlanes site;
+    /// A palette's pigments as the frame carries them (EXR `pigment.<name>`: each one's
+    /// amount, premultiplied by alpha like colour), which win over the colour's fit;
+    /// empty: the colour is fitted.
+    std::vector<Plane> pigments;
     /// Papers inside objects and mattes, blended over the shot's own in order.
     std::vector<PaperLayer> papers;
 };

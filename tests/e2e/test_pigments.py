@@ -156,3 +156,31 @@ def test_a_palette_shot_is_the_same_for_any_thread_count_and_chunking_and_refuse
     rc, _, err = run(tmp / "s.#.tif", "-o", tmp / "c.#.exr", "--frames", "3", "--resume", "-q", "--set",
                      "stepsPerFrame=40", "--set", "pigments=cerulean-blue", "--aov", "pigments")
     assert rc == 78 and "pigments=french-ultramarine" in err and "cerulean-blue" in err, err
+
+
+def test_an_exrs_pigment_channels_win_over_its_colour(tmp):
+    # The colour says blue; the channels say burnt umber only, at amount 0.8 (premultiplied).
+    size = 48
+    img = np.zeros((size, size, 6), np.float32)
+    img[12:36, 12:36, :3] = (0.2, 0.3, 0.8)
+    img[12:36, 12:36, 3] = 1
+    img[12:36, 12:36, 5] = 0.8
+    names = ["R", "G", "B", "A", "pigment.french-ultramarine", "pigment.burnt-umber"]
+    write_image(str(tmp / "p.exr"), img, dtype="float", channels=names)
+    palette = "pigments=french-ultramarine, burnt-umber"
+    rc, _, err = run(tmp / "p.exr", "-o", tmp / "o.#.exr", "--set", "simStepExit=1", "--set", palette, "--aov",
+                     "pigments")
+    assert rc == 0, err
+    px, spec = read_image(str(tmp / "o.0001.exr"))
+    deposited = [layer(px, spec, "pigments.%s.%s" % (p, k)) for p in ("french-ultramarine", "burnt-umber")
+                 for k in ("fixed", "flow")]
+    assert deposited[0].max() == 0 and deposited[1].max() == 0  # no ultramarine: the channel said 0
+    assert deposited[2].max() + deposited[3].max() > 0.1  # umber
+    over_white = px[24, 24, :3] + (1 - px[24, 24, 3])
+    assert over_white[0] > over_white[2]  # brown, not the frame's blue
+    # A channel of a pigment the palette does not hold is named.
+    img2 = img.copy()
+    write_image(str(tmp / "q.exr"), img2, dtype="float",
+                channels=["R", "G", "B", "A", "pigment.french-ultramarine", "pigment.hansa-yellow"])
+    rc, _, err = run(tmp / "q.exr", "-o", tmp / "q.#.exr", "--set", "simStepExit=1", "--set", palette)
+    assert rc != 0 and "pigment.hansa-yellow" in err and "q.exr" in err, err
