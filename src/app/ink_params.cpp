@@ -43,6 +43,7 @@ sim::InkParams ink_params(const config::ParamSet& ps)
     p.trim_bias = r("trimBias");
     p.palette = palette(ps);
     p.pigment_rate = r("pigmentRate");
+    p.lift_share = r("liftShare");
     return p;
 }
 

@@ -201,6 +201,10 @@ std::vector<ParamDef> make_table()
         {"pigment", ParamType::records, 10, "", closed(0, 1e4), {}, pigment,
          "a pigment of the config's own, for `pigments` (one line each): name, K for R G B, S for R G B, density, "
          "staining, granularity (Curtis 1997's quantities, docs/pigments.md)", {}, {}, false, {}},
+        real("liftShare", "0.5", closed(0, 1), pigment,
+             "water wetting a dried wash again lifts liftShare x (1 + (height - 1) x granularity) / staining of it "
+             "once (the part that did not stain); the rest stays under the new wash (glazing)",
+             "half of a non-staining pigment (staining 1), a ninth of burnt umber's (9.3): the lifting test"),
         real("paperColour", "1, 1, 1", closed(0, 1, "a reflectance"), pigment,
              "the paper's reflectance (R, G, B) under a palette's pigments", {}, 3),
         // --- Run ---

@@ -87,7 +87,9 @@ void write_checkpoint(const std::string& path, const sim::State& st, const Check
     std::vector<OutputChannel> channels;
     sim::for_each_plane(st, [&](const std::string& name, const image::Plane& p) { channels.push_back({name, &p}); });
     std::vector<image::Plane> masks;  // the masks as floats (exact: 0 or 1)
-    masks.reserve(2);
+    size_t mask_count = 0;
+    sim::for_each_mask(st, [&](const std::string&, const image::MaskPlane&) { ++mask_count; });
+    masks.reserve(mask_count);  // (no reallocation: the channels point into it)
     sim::for_each_mask(st, [&](const std::string& name, const image::MaskPlane& m) {
         image::Plane& p = masks.emplace_back(m.width(), m.height(), image::Plane::Uninitialized{});
         for (int y = 0; y < m.height(); ++y)
@@ -159,6 +161,8 @@ std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path)
         st.carry_along();  // (its planes are read below)
         st.carried->world = *world;
     }
+    if (spec.channelindex("under.0") >= 0)  // a palette's dried washes (glazing)
+        st.layer_washes();  // (read below)
     if (spec.channelindex("own.grain") >= 0) {  // papers per object on a fixed sheet (paper_blend.h)
         st.own_paper.emplace();
         for (image::Plane* p : {&st.own_paper->grain, &st.own_paper->alum, &st.own_paper->pinning,

@@ -80,8 +80,9 @@ void carry_state(State& st, const Carry& carry, const CarryRules& rules)
     for (Plane* p : {&st.ux, &st.uy, &st.rho_prev, &st.evaporated, &st.h, &c.coverage})
         jobs.push_back({p, {p, nullptr}});
     jobs.push_back({&st.rho_trim, {&st.rho_trim, nullptr, kNeverWet}});
-    for (Plane& px : st.px)
-        jobs.push_back({&px, {&px, nullptr}});
+    for (std::vector<Plane>* layer : {&st.px, &st.under})
+        for (Plane& p : *layer)
+            jobs.push_back({&p, {&p, nullptr}});
     warp_in_place(std::move(jobs), s, scratch); // (six at a time now: the water planes are free)
     carry_paper(st, carry, rules, s, scratch[0]);
 }

@@ -64,8 +64,14 @@ void fixture(State& st, const InkParams& p, Tile tile)
                     fixed += settled;  // h counts matter (pigment, glue), not coverage
             }
             h[x] += fixed;
-            for (int c = 0; c < exchanged; ++c)
-                exchange_site(rho[x], st.relief.row(y)[x], rates[c], st.pf[c].row(y)[x], st.px[c].row(y)[x], h[x]);
+            if (exchanged) {
+                float& dried = st.dried.row(y)[x];
+                const bool fold = rho[x] > 0.f && dried != 0.f;
+                for (int c = 0; c < exchanged; ++c)
+                    exchange_site(fold, rho[x], st.relief.row(y)[x], rates[c], st.pf[c].row(y)[x],
+                                  st.px[c].row(y)[x], st.under[c].row(y)[x], h[x]);
+                dried = dried_after(true, rho[x], dried);
+            }
             // MoXi's boundary trimming remembers how much water reached each site.
             float& trim = st.rho_trim.row(y)[x];
             trim = std::max(trim, rho[x]);

@@ -68,6 +68,7 @@ struct InkParams {
     /// carried pigment channel; null: each channel is one ink, thesis eq. 6.
     std::shared_ptr<const Palette> palette;
     float pigment_rate = 0;  ///< scales the palette's settling and lifting (pigment_exchange)
+    float lift_share = 0;    ///< a dried wash's share that water wetting it again lifts, x 1/staining
 };
 
 /// Row y of a directed parameter's plane, or null where the shot gives one value.

@@ -48,28 +48,36 @@ void render_row(const float* const px[3], const float* const pf[3], const float*
 }
 
 /// One row of a palette's render (docs/pigments.md): each pigment's amount at the site
-/// (what settled, what its water carries, what lies in the surface water), the layer
-/// they make together (their K and S summed by amount, Kubelka-Munk), over the paper.
+/// in the present wash (what settled, what its water carries, what lies in the surface
+/// water) and in the washes dried under it; each layer's K and S the pigments' summed by
+/// amount (Kubelka-Munk), the present one stacked on the dried one (glazing), over the
+/// paper.
 void render_palette_row(const State& st, const Palette& palette, int y, const InkParams& params,
                         float* const out[4])
 {
     const int n = int(palette.pigments.size());
+    const int layered = int(st.under.size());  // (a state without the dried layer: one layer)
     const float *rho = st.rho.row(y), *s = st.s.row(y), *rho_trim = st.rho_trim.row(y), *grain = st.grain.row(y);
     for (int x = 0; x < st.width(); ++x) {
         const bool bare =
             params.boundary_trimming && rho_trim[x] + params.trim_scale * (grain[x] + params.trim_bias) < 0.f;
-        float k[3] = {0.f, 0.f, 0.f}, sc[3] = {0.f, 0.f, 0.f};
+        float k[3] = {0.f, 0.f, 0.f}, sc[3] = {0.f, 0.f, 0.f}, k_under[3] = {0.f, 0.f, 0.f}, s_under[3] = {0.f, 0.f, 0.f};
         for (int i = 0; i < n; ++i) {
             const float amount =
                 bare ? 0.f : std::max(st.px[i].row(y)[x] + st.pf[i].row(y)[x] * rho[x] + st.ps[i].row(y)[x] * s[x], 0.f);
+            const float dried = bare || layered == 0 ? 0.f : std::max(st.under[size_t(i)].row(y)[x], 0.f);
             const Pigment& p = palette.pigments[size_t(i)];
             for (int c = 0; c < 3; ++c) {
                 k[c] += amount * p.k[size_t(c)];
                 sc[c] += amount * p.s[size_t(c)];
+                k_under[c] += dried * p.k[size_t(c)];
+                s_under[c] += dried * p.s[size_t(c)];
             }
         }
-        for (int c = 0; c < 3; ++c)
-            out[c][x] = km::over(km::layer(k[c], sc[c], 1.f), palette.paper[size_t(c)]);
+        for (int c = 0; c < 3; ++c) {
+            const km::Layer wash = km::layer(k[c], sc[c], 1.f), below = km::layer(k_under[c], s_under[c], 1.f);
+            out[c][x] = km::over(km::stack(wash, below), palette.paper[size_t(c)]);
+        }
         out[3][x] = 1.f;
     }
 }
@@ -153,10 +161,11 @@ Aov aov(const State& st, const std::string& name, const InkParams* params)
     if (name == "pigments") {  // each pigment, what settled and what its water carries
         Aov a{name, {}, {}, {}};
         for (int c = 0; c < ch.pigments; ++c)
-            for (auto [what, planes] : {std::pair{".fixed", &st.px}, {".flow", &st.pf}}) {
-                a.channels.push_back(pigment_name(c) + what);
-                a.planes.push_back(&(*planes)[size_t(c)]);
-            }
+            for (auto [what, planes] : {std::pair{".fixed", &st.px}, {".flow", &st.pf}, {".under", &st.under}})
+                if (size_t(c) < planes->size()) {
+                    a.channels.push_back(pigment_name(c) + what);
+                    a.planes.push_back(&(*planes)[size_t(c)]);
+                }
         return a;
     }
     if (name == "glue")

@@ -34,6 +34,8 @@ Simulation::Simulation(int width, int height, const InkParams& params, Channels 
 Simulation::Simulation(State state, const InkParams& params)
     : m_state(std::move(state)), m_params(params)
 {
+    if (params.palette && m_state.under.empty())  // a palette's washes glaze (pigment_exchange.h)
+        m_state.layer_washes();
     set_tiling(kTileWidth, kTileHeight);
 }
 

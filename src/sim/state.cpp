@@ -34,6 +34,17 @@ State::State(int width, int height, Channels ch) : channels(ch)
     parallel_for_index(fills.size(), [&](size_t i) { fills[i](); });
 }
 
+void State::layer_washes()
+{
+    under.resize(size_t(channels.pigments));
+    for (Plane& p : under) {
+        p.allocate(width(), height());
+        p.zero();
+    }
+    dried.allocate(width(), height());
+    dried.zero();
+}
+
 void State::carry_along()
 {
     Carried c;

@@ -76,6 +76,14 @@ struct State {
     // Fixture layer: settled concentrations px, accumulated fixed constituents h.
     std::vector<Plane> px;
     Plane h;
+    /// A palette's earlier washes, per pigment (glazing, docs/pigments.md): where a site
+    /// that dried is wetted again, what had settled on it (px) joins this layer and the
+    /// new wash settles over it (the render stacks the two by Kubelka-Munk); empty
+    /// without a palette.
+    std::vector<Plane> under;
+    /// With `under`: 1 where the site's wash has dried since it was last wet, else 0 (a
+    /// float plane, not a mask: the fixture's vectorised loops stay all float).
+    Plane dried;
     // Paper: grain G, alum A, pinning P and the surface height (Curtis' h, for
     // granulation and dry-brush), all in [0, 1].
     Plane grain, alum, pinning, relief;
@@ -92,6 +100,8 @@ struct State {
     /// Makes `carried`: nothing covered, the paper where it lies now (grain ... relief as
     /// the source, each site at its own coordinates).
     void carry_along();
+    /// Makes `under`, nothing dried yet (a palette's shots).
+    void layer_washes();
 
     /// Bytes per site of everything State allocates, counted from for_each_plane and
     /// for_each_mask (the same layout the scratch buffers of Simulation add to; see
@@ -119,6 +129,10 @@ template <typename StateT, typename F> void for_each_plane(StateT& st, F&& f)
     f(std::string("evaporated"), st.evaporated);
     for (int c = 0; c < st.channels.count(); ++c)
         f(numbered("px", c), st.px[c]);
+    for (size_t c = 0; c < st.under.size(); ++c)
+        f(numbered("under", int(c)), st.under[c]);
+    if (!st.under.empty())
+        f(std::string("dried"), st.dried);
     f(std::string("h"), st.h);
     f(std::string("grain"), st.grain);
     f(std::string("alum"), st.alum);

@@ -71,7 +71,7 @@ def dried_wash(tmp, pigment, *sets, steps=4000, name=None):
     name = name or pigment
     write_image(str(tmp / "wash.tif"), square(160, 120, (0.3, 0.35, 0.75)))
     args = [config(tmp), tmp / "wash.tif", "-o", tmp / (name + ".#.exr"), "-q", "--set", "simStepExit=1", "--set",
-            "stepsPerFrame=%d" % steps, "--set", "pigments=" + pigment, "--aov", "height,water,fixture,flow"]
+            "stepsPerFrame=%d" % steps, "--set", "pigments=" + pigment, "--aov", "height,water,fixture,flow,pigments"]
     for s in sets:
         args += ["--set", s]
     rc, _, err = run(*args)
@@ -99,14 +99,14 @@ def test_staining_pigment_stays_and_the_rest_lifts_when_rewetted(tmp):
     share = {}
     for pigment in ("staining-blue", "lifting-blue"):
         px, spec = dried_wash(tmp, pigment, steps=300, name=pigment + "-wet")
-        fixed = layer(px, spec, "fixture.%s" % pigment).sum()
+        fixed = (layer(px, spec, "fixture.%s" % pigment) + layer(px, spec, "pigments.%s.under" % pigment)).sum()
         flowing = (layer(px, spec, "flow.%s" % pigment) * layer(px, spec, "water.Y")).sum()
         share[pigment] = fixed / (fixed + flowing)
     print("fixed share while wet", share)
-    assert share["staining-blue"] > 1.2 * share["lifting-blue"]
+    assert share["staining-blue"] > share["lifting-blue"] + 0.03
     # A dried wash, then a stamp of clear water over its middle: the non-staining
     # pigment is lifted and carried out toward the water's rim; without lifting
-    # (MoXi's fixture alone) nothing leaves. Measured: the share of the dried pigment
+    # (pigmentRate and liftShare 0: MoXi's fixture alone) nothing leaves. Measured: the share of the dried pigment
     # inside the water's stamp (4 px in from its edge) that left it.
     size = 160
     wash = square(size, 120, (0.3, 0.35, 0.75))
@@ -119,17 +119,19 @@ def test_staining_pigment_stays_and_the_rest_lifts_when_rewetted(tmp):
     for pigment, rate in (("staining-blue", "0.5"), ("lifting-blue", "0.5"), ("lifting-blue", "0")):
         out = tmp / ("%s-%s.#.exr" % (pigment, rate))
         rc, _, err = run(config(tmp), tmp / "rewet.#.tif", "-o", out, "-q", "--set", "stepsPerFrame=4000", "--set",
-                         "pigments=" + pigment, "--set", "pigmentRate=" + rate, "--aov", "fixture,water")
+                         "pigments=" + pigment, "--set", "pigmentRate=" + rate, "--set", "liftShare=" + rate,
+                         "--aov", "pigments,water")
         assert rc == 0, err
         first, spec = read_image(str(out).replace("#", "0001"))
         second, _ = read_image(str(out).replace("#", "0002"))
         assert layer(second, spec, "water.Y").max() == 0
-        a, b = layer(first, spec, "fixture.%s" % pigment), layer(second, spec, "fixture.%s" % pigment)
+        on_paper = lambda px: sum(layer(px, spec, "pigments.%s.%s" % (pigment, k)) for k in ("fixed", "under"))
+        a, b = on_paper(first), on_paper(second)
         inside = disc(size, size, size / 2, size / 2, 26) > 0.5
         moved[(pigment, rate)] = 1 - b[inside].sum() / a[inside].sum()
     print("share of the dried pigment the clear water carried away", moved)
     assert abs(moved[("lifting-blue", "0")]) < 1e-3  # MoXi's fixture alone never lifts
-    assert moved[("lifting-blue", "0.5")] > 0.3
+    assert moved[("lifting-blue", "0.5")] > 0.15
     assert moved[("lifting-blue", "0.5")] > 2 * moved[("staining-blue", "0.5")]
 
 
@@ -173,9 +175,9 @@ def test_an_exrs_pigment_channels_win_over_its_colour(tmp):
     assert rc == 0, err
     px, spec = read_image(str(tmp / "o.0001.exr"))
     deposited = [layer(px, spec, "pigments.%s.%s" % (p, k)) for p in ("french-ultramarine", "burnt-umber")
-                 for k in ("fixed", "flow")]
-    assert deposited[0].max() == 0 and deposited[1].max() == 0  # no ultramarine: the channel said 0
-    assert deposited[2].max() + deposited[3].max() > 0.1  # umber
+                 for k in ("fixed", "flow", "under")]
+    assert max(d.max() for d in deposited[:3]) == 0  # no ultramarine: the channel said 0
+    assert max(d.max() for d in deposited[3:]) > 0.1  # umber
     over_white = px[24, 24, :3] + (1 - px[24, 24, 3])
     assert over_white[0] > over_white[2]  # brown, not the frame's blue
     # A channel of a pigment the palette does not hold is named.
@@ -184,3 +186,55 @@ def test_an_exrs_pigment_channels_win_over_its_colour(tmp):
                 channels=["R", "G", "B", "A", "pigment.french-ultramarine", "pigment.hansa-yellow"])
     rc, _, err = run(tmp / "q.exr", "-o", tmp / "q.#.exr", "--set", "simStepExit=1", "--set", palette)
     assert rc != 0 and "pigment.hansa-yellow" in err and "q.exr" in err, err
+
+
+INDIAN_RED = ((0.46, 1.07, 1.50), (1.28, 0.38, 0.21))  # Curtis' K, S: it scatters (opaque)
+CERULEAN = ((1.52, 0.32, 0.25), (0.06, 0.26, 0.40))
+
+
+def km_layer(amounts, pigments):
+    """Kubelka-Munk R, T per channel of one layer holding `amounts` of `pigments`."""
+    k = sum(a[..., None] * np.array(p[0]) for a, p in zip(amounts, pigments))
+    s = sum(a[..., None] * np.array(p[1]) for a, p in zip(amounts, pigments))
+    beta = np.sqrt(k * k + 2 * k * s)
+    d = (s + k) * np.sinh(beta) + beta * np.cosh(beta)
+    return s * np.sinh(beta) / d, beta / d
+
+
+def test_a_wash_over_a_dried_one_glazes(tmp):
+    # Indian red dried (frame 1), then cerulean over the lower half of it (frame 2),
+    # dried; each the colour of 0.6 of its pigment (pigments that scatter, thick enough:
+    # for clear or thin layers, stacked and mixed differ little).
+    size = 64
+    one = lambda pigment: (lambda r, t: r + t * t / (1 - r))(*km_layer([np.array(0.6)], (pigment,)))
+    rose, blue = np.zeros((size, size, 4), np.float32), np.zeros((size, size, 4), np.float32)
+    rose[8:56, 8:56, :3], rose[8:56, 8:56, 3] = one(INDIAN_RED), 1
+    blue[30:60, 8:56, :3], blue[30:60, 8:56, 3] = one(CERULEAN), 1
+    write_image(str(tmp / "g.0001.exr"), rose, dtype="float")  # (float: the colours exactly)
+    write_image(str(tmp / "g.0002.exr"), blue, dtype="float")
+    rc, _, err = run(tmp / "g.#.exr", "-o", tmp / "o.#.exr", "-q", "--set", "stepsPerFrame=3000", "--set",
+                     "inputColorSpace=sRGB - Texture", "--set",
+                     "pigments=indian-red, cerulean-blue", "--set", "outputColorSpace=sRGB - Texture",
+                     "--set", "outputDataType=float",
+                     "--aov", "pigments,water")
+    assert rc == 0, err
+    px, spec = read_image(str(tmp / "o.0002.exr"))
+    assert layer(px, spec, "water.Y").max() == 0
+    get = lambda p, k: layer(px, spec, "pigments.%s.%s" % (p, k))
+    names = ("indian-red", "cerulean-blue")
+    top = [get(p, "fixed") for p in names]
+    under = [get(p, "under") for p in names]
+    overlap = (slice(38, 50), slice(16, 48))
+    assert under[0][overlap].mean() > 0.02 and top[1][overlap].mean() > 0.02  # red under, blue over
+    assert under[1][overlap].max() < 0.05 * top[1][overlap].mean()  # (blue lies on top)
+    r1, t1 = km_layer([a[overlap] for a in top], (INDIAN_RED, CERULEAN))
+    r2, t2 = km_layer([a[overlap] for a in under], (INDIAN_RED, CERULEAN))
+    r12 = r1 + t1 * t1 * r2 / (1 - r1 * r2)  # the wash over the layer under ...
+    t12 = t1 * t2 / (1 - r1 * r2)
+    on_paper = r12 + t12 * t12 / (1 - r12)  # ... on white paper
+    mixed_r, mixed_t = km_layer([a[overlap] + b[overlap] for a, b in zip(top, under)], (INDIAN_RED, CERULEAN))
+    mixed = mixed_r + mixed_t * mixed_t / (1 - mixed_r)
+    shown = px[overlap][..., :3] + (1 - px[overlap][..., 3:4])
+    assert np.abs(shown - on_paper).max() < 2e-3, np.abs(shown - on_paper).max()  # the two layers stacked
+    print("glazed vs mixed: mean difference", np.abs(mixed - on_paper).mean(), [a[overlap].mean() for a in top + under])
+    assert np.abs(mixed - on_paper).mean() > 0.01  # which is not the two mixed

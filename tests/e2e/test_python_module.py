@@ -264,10 +264,10 @@ def test_a_palette_from_python_gives_the_clis_frames_and_its_pigments_as_arrays(
         cli, _ = read_image(str(tmp / ("cli.%04d.exr" % i)))
         py, _ = read_image(str(tmp / ("py.%04d.exr" % i)))
         assert np.array_equal(cli, py), i
-    pigments = sim.aov("pigments")  # per pigment: settled amount, flowing concentration
-    assert pigments.shape == (48, 64, 4)
+    pigments = sim.aov("pigments")  # per pigment: settled in this wash, flowing, dried under
+    assert pigments.shape == (48, 64, 6)
     fixed_blue, flow_blue = pigments[..., 0], pigments[..., 1]
     assert np.array_equal(fixed_blue, sim.aov("fixture")[..., 0])
-    assert (fixed_blue + flow_blue).max() > 0 and pigments[..., 2:].max() > 0  # both pigments there
+    assert (fixed_blue + flow_blue).max() > 0 and pigments[..., 3:5].max() > 0  # both pigments there
     with pytest.raises(Exception, match="no pigment 'mud'"):
         inkplay.Simulation(16, 16, pigments="mud")

@@ -18,13 +18,16 @@ def density(px):
     return -np.log10(np.clip((px[..., :3] + (1 - a)).mean(axis=2), 1e-4, 1))
 
 
+def blue_square(size, lo, hi):
+    """An opaque square of a blue wash, [lo, hi) on both axes."""
+    img = np.zeros((size, size, 4), np.float32)
+    img[lo:hi, lo:hi] = (0.3, 0.35, 0.75, 1)
+    return img
+
+
 @pytest.mark.parametrize("paper", ["cold-press", "sized-xuan"])
 def test_dry_brush_touches_only_the_papers_peaks_when_the_brush_is_dry(tmp, paper):
-    size = 128
-    img = np.zeros((size, size, 4), np.float32)
-    img[24:104, 24:104, :3] = (0.3, 0.35, 0.75)
-    img[24:104, 24:104, 3] = 1
-    write_image(str(tmp / "square.tif"), img)
+    write_image(str(tmp / "square.tif"), blue_square(128, 24, 104))
     square = (slice(28, 100), slice(28, 100))
     coverage = []
     for water in ("0.3", "0.5", "1.2"):
@@ -56,9 +59,7 @@ def test_water_dropped_into_a_drying_wash_makes_a_backrun(tmp, palette):
     # (an EXR water layer): it pushes the wash's pigment out into a darker ragged ring
     # and leaves its middle pale (a bloom).
     size = 160
-    wash = np.zeros((size, size, 4), np.float32)
-    wash[20:140, 20:140, :3] = (0.3, 0.35, 0.75)
-    wash[20:140, 20:140, 3] = 1
+    wash = blue_square(size, 20, 140)
     drop = np.zeros((size, size, 5), np.float32)
     drop[..., :3] = 1  # white: no pigment
     drop[..., 3] = disc(size, size, 80, 80, 12)

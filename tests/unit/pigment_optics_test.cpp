@@ -253,6 +253,31 @@ TEST_CASE("a_palette_renders_each_site_as_its_pigments_layer_over_the_paper")
                 CHECK(out.rgba[size_t(c)].at(x, y) == doctest::Approx(expected[size_t(c)]).epsilon(1e-6));
             CHECK(out.rgba[3].at(x, y) == 1.f);
         }
+    // A wash over a dried one (glazing): the two layers stacked, not their amounts mixed.
+    st.layer_washes();
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 5; ++x)
+            st.under[1].at(x, y) = 0.3f * float(y);  // cerulean dried under
+    const sim::Rendered glazed = sim::render(st, params);
+    float most = 0.f;
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 5; ++x) {
+            float amounts[2], dried[2] = {0.f, 0.3f * float(y)}, mixed[2];
+            for (int i = 0; i < 2; ++i) {
+                amounts[i] = 0.1f * float(x + i) + 0.2f * float(y) * 0.5f + 0.05f * float(i) * 2.f;
+                mixed[i] = amounts[i] + dried[i];
+            }
+            for (int c = 0; c < 3; ++c) {
+                auto layer_of = [&](const float* a) {
+                    return sim::km::layer(a[0] * palette->pigments[0].k[size_t(c)] + a[1] * palette->pigments[1].k[size_t(c)],
+                                          a[0] * palette->pigments[0].s[size_t(c)] + a[1] * palette->pigments[1].s[size_t(c)], 1.f);
+                };
+                const float stacked = sim::km::over(sim::km::stack(layer_of(amounts), layer_of(dried)), palette->paper[size_t(c)]);
+                CHECK(glazed.rgba[size_t(c)].at(x, y) == doctest::Approx(stacked).epsilon(1e-6));
+                most = std::max(most, std::fabs(stacked - sim::palette_colour(*palette, mixed)[size_t(c)]));
+            }
+        }
+    CHECK(most > 0.01f);  // and that is not the same as mixing them
     // No pigment: the paper.
     CHECK(out.rgba[0].at(0, 0) != doctest::Approx(0.9f));  // (x = 0, i = 1 has some)
     sim::State bare(2, 2, sim::Channels{2});

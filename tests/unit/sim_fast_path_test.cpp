@@ -211,8 +211,10 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
     {
         const char* library[] = {"french-ultramarine", "burnt-umber", "hansa-yellow",
                                  "quinacridone-rose", "cerulean-blue", "phthalo-green"};
-        for (auto [pigments, rate, directed] : {std::tuple{3, 0.5f, false}, {3, 60.f, true}, {2, 0.5f, false},
-                                                {6, 60.f, false}}) {
+        for (auto [n, r, d] : {std::tuple{3, 0.5f, false}, {3, 60.f, true}, {2, 0.5f, false}, {6, 60.f, false}}) {
+            const int pigments = n;  // (copies: clang's lambdas may not capture a structured binding)
+            const float rate = r;
+            const bool directed = d;
             CAPTURE(pigments);
             CAPTURE(rate);
             CAPTURE(directed);
@@ -248,6 +250,35 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
                 },
                 false, channels);
         }
+    }
+    SUBCASE("a palette's wash dried, then another over it: the dried one becomes the layer under (glazing)")
+    {
+        const sim::Channels channels{3};
+        sim::InkParams p = defaults;
+        p.epsilon_s = 0.02f;  // (dries within the scene)
+        auto palette = std::make_shared<sim::Palette>();
+        for (const char* name : {"french-ultramarine", "burnt-umber", "hansa-yellow"})
+            palette->pigments.push_back(*sim::find_pigment(name));
+        p.palette = palette;
+        p.pigment_rate = 0.5f;
+        int dried_steps = 0;
+        check_scene(
+            p, 53, 41, 190,
+            [&](sim::Simulation& s, int step) {
+                if (step == 0)
+                    s.deposit(disc_stamp_with(channels, 53, 41, 22, 20, 8, 1.f));
+                if (step == 100)
+                    s.deposit(disc_stamp_with(channels, 53, 41, 28, 22, 8, 1.f));
+                if (step == 99 || step == 189) {  // dried: little under; then the first wash is under the second
+                    double under = 0;
+                    for (int y = 0; y < 41; ++y)
+                        for (int x = 0; x < 53; ++x)
+                            under += s.state().under[0].at(x, y);
+                    dried_steps += step == 99 ? under < 1.0 : under > 10.0;  // (99: only the fronts' flicker)
+                }
+            },
+            false, channels);
+        CHECK(dried_steps == 4);  // (both checks, both paths)
     }
     SUBCASE("a frame's velocity field, deposits onto water still on the surface")
     {

@@ -66,6 +66,10 @@ template <bool Directed, bool Exchange>
     constexpr int NC = kDefaultConstituents, glue = Channels{}.glue(), alpha = Channels{}.alpha();
     constexpr int pigments = Channels{}.pigments;
     const float* relief = st.relief.row(y);
+    float* under[pigments];
+    for (int c = 0; c < pigments; ++c)
+        under[c] = Exchange ? st.under[c].row(y) : nullptr;
+    float* dried = Exchange ? st.dried.row(y) : nullptr;
     const float mu = p.mu, xi = p.xi, eta = p.eta;
     const float* mu_row = Directed ? p.mu_at->row(y) : nullptr;
     const float* xi_row = Directed ? p.xi_at->row(y) : nullptr;
@@ -98,10 +102,20 @@ template <bool Directed, bool Exchange>
             fixed = select(c != alpha, fixed + moved, fixed);  // h counts matter (pigment, glue), not coverage
         });
         settled(on, fixed, rho[x], h[x], trim[x]);
-        if constexpr (Exchange)
+    }
+    if constexpr (Exchange) {
+        // Then the palette's pigments, site by site (a loop of its own: in the one above
+        // GCC falls back to scalar code).
+        const float* before = rho_prev;
+#pragma GCC ivdep
+        for (int x = x0; x < x1; ++x) {
+            const bool on = (before[x] > 0.f) | (rho[x] > 0.f);
+            const bool fold = (rho[x] > 0.f) & (dried[x] != 0.f);
             each_constituent<pigments>([&](auto c) __attribute__((always_inline)) {
-                exchange_site(rho[x], relief[x], rates[c], out[c][x], px[c][x], h[x]);
+                exchange_site(fold, rho[x], relief[x], rates[c], out[c][x], px[c][x], under[c][x], h[x]);
             });
+            dried[x] = dried_after(on, rho[x], dried[x]);
+        }
     }
 }
 
@@ -190,14 +204,25 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
 #pragma GCC ivdep
         for (int j = 0; j < n; ++j)
             settled(active[j] != 0, fixed[j], rho[b0 + j], h[b0 + j], trim[b0 + j]);
-        for (int c = 0; c < exchanged; ++c) {
-            float* pf_out = flow_out[c] + b0;
-            float* px = st.px[c].row(y) + b0;
-            const float* relief = st.relief.row(y) + b0;
-            const ExchangeRates r = rates[c];
+        if (exchanged) {
+            float* dried = st.dried.row(y) + b0;
+            int fold[kBlock];
 #pragma GCC ivdep
             for (int j = 0; j < n; ++j)
-                exchange_site(rho[b0 + j], relief[j], r, pf_out[j], px[j], h[b0 + j]);
+                fold[j] = int(rho[b0 + j] > 0.f) & int(dried[j] != 0.f);
+            for (int c = 0; c < exchanged; ++c) {
+                float* pf_out = flow_out[c] + b0;
+                float* px = st.px[c].row(y) + b0;
+                float* under = st.under[c].row(y) + b0;
+                const float* relief = st.relief.row(y) + b0;
+                const ExchangeRates r = rates[c];
+#pragma GCC ivdep
+                for (int j = 0; j < n; ++j)
+                    exchange_site(fold[j] != 0, rho[b0 + j], relief[j], r, pf_out[j], px[j], under[j], h[b0 + j]);
+            }
+#pragma GCC ivdep
+            for (int j = 0; j < n; ++j)
+                dried[j] = dried_after(active[j] != 0, rho[b0 + j], dried[j]);
         }
     }
 }
