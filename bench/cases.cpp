@@ -349,7 +349,8 @@ std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
         Result r = make("pigments", w, h, threads, c.best, sim::bytes_per_site_step(sim::Channels{c.n}, !g_reference));
         r.note = c.palette ? OIIO::Strutil::fmt::format("  (N = {} of a palette: {:.2f} of C, M, Y's step; {} B/site held)",
                                                          c.n, c.best / cases[0].best,
-                                                         sim::Simulation::bytes_per_site(sim::Channels{c.n}))
+                                                         sim::Simulation::bytes_per_site(sims[&c - &cases[0]].params(),
+                                                                                         sim::Channels{c.n}))
                            : OIIO::Strutil::fmt::format("  (C, M, Y, no palette; {} B/site held)",
                                                         sim::Simulation::bytes_per_site(sim::Channels{c.n}));
         results.push_back(r);

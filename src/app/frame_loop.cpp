@@ -122,9 +122,7 @@ void report_start(const Job& job, const ShotPlan& plan, const FrameSource& sourc
 {
     const config::ParamSet& params = job.params;
     const bool follow = params.text("temporal") == "follow";
-    const sim::Channels carried = channels(params);
-    const size_t layers = palette(params) ? size_t(carried.pigments + 1) * sizeof(float) : 0;  // glazing's under, dried
-    const size_t bytes_per_site = sim::Simulation::bytes_per_site(ink_params(params), carried) + layers +
+    const size_t bytes_per_site = sim::Simulation::bytes_per_site(ink_params(params), channels(params)) +
                                   (follow ? sim::carry_bytes_per_site() : 0) + art::direction_of(params).bytes_per_site();
     const MemoryEstimate memory = estimate_memory(width, height, bytes_per_site, sink.channel_count());
     reporter.info(format("inkplay: {}x{} sites, {} frames, {}; {} B/site for the simulation", width, height,

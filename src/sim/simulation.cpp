@@ -342,7 +342,9 @@ double Simulation::total_water() const
 
 size_t Simulation::bytes_per_site(const InkParams& params, Channels channels)
 {
-    return bytes_per_site(channels, fast::can_advect_in_place(params, false));
+    // (with a palette, the glazing's layer under per pigment and the dried marks: layer_washes)
+    const size_t layers = params.palette ? size_t(channels.pigments + 1) * sizeof(float) : 0;
+    return bytes_per_site(channels, fast::can_advect_in_place(params, false)) + layers;
 }
 
 size_t Simulation::bytes_per_site(Channels channels, bool advect_in_place)

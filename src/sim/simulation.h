@@ -77,7 +77,7 @@ public:
 
     /// Bytes per site of the whole allocation (state + scratch), for the RAM estimate.
     static size_t bytes_per_site(Channels channels = {}, bool advect_in_place = true);
-    /// The same for a run of `params` on a closed canvas.
+    /// The same for a run of `params` on a closed canvas (a palette's glazing layers too).
     static size_t bytes_per_site(const InkParams& params, Channels channels = {});
 
     /// Default tile size: at least ~8 tiles per thread at HD; 128 sites (512 bytes)
