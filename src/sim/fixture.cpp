@@ -67,9 +67,10 @@ void fixture(State& st, const InkParams& p, Tile tile)
             if (exchanged) {
                 float& dried = st.dried.row(y)[x];
                 const bool fold = rho[x] > 0.f && dried != 0.f;
+                const ExchangeSite site = exchange_site(fold, rho[x], st.relief.row(y)[x]);
                 for (int c = 0; c < exchanged; ++c)
-                    exchange_site(fold, rho[x], st.relief.row(y)[x], rates[c], st.pf[c].row(y)[x],
-                                  st.px[c].row(y)[x], st.under[c].row(y)[x], h[x]);
+                    exchange_pigment(site, rates[c], st.pf[c].row(y)[x], st.px[c].row(y)[x], st.under[c].row(y)[x],
+                                     h[x]);
                 dried = dried_after(true, rho[x], dried);
             }
             // MoXi's boundary trimming remembers how much water reached each site.

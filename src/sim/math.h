@@ -3,11 +3,23 @@
 /// Scalar helpers with the GLSL meanings MoXi's equations are written in.
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 
 namespace inkplay::sim {
 
 inline float clampf(float v, float lo, float hi) { return std::min(std::max(v, lo), hi); }
 inline float lerpf(float a, float b, float t) { return a + (b - a) * t; }
+
+/// `c ? a : b` as bit operations: always both computed, no branch the vectoriser
+/// would have to if-convert (it will not turn a store it thinks conditional into an
+/// unconditional one, and a conditional one becomes a masked store: microcoded, slow).
+/// Exactly the bits of a or of b.
+[[gnu::always_inline]] inline float select(bool c, float a, float b)
+{
+    const std::uint32_t m = 0u - std::uint32_t(c);
+    return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & m) | (std::bit_cast<std::uint32_t>(b) & ~m));
+}
 
 /// GLSL smoothstep; an empty edge range (e0 == e1) is a step at e0.
 inline float smoothstep(float e0, float e1, float x)

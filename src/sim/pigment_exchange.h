@@ -5,6 +5,7 @@
 /// docs/pigments.md). One site's rule, inlined by both fixtures (the plain phase and
 /// the fast kernels), so that the two paths give the same bits.
 
+#include "sim/math.h"
 #include "sim/params.h"
 
 #include <cstdint>
@@ -26,7 +27,7 @@ int exchange_rates(const InkParams& p, ExchangeRates* out);
 /// what paper soaked by a stamp holds (pi = 1 fills the fibres).
 inline constexpr float kLiftingWater = 0.5f;
 
-/// One pigment at one site after the fixture: pf its concentration in the water rho, px
+/// One site's pigments after the fixture, each: pf its concentration in the water rho, px
 /// what settled from the present (or last) wash, `under` the washes before it (glazing),
 /// h the settled matter, `height` the paper's. `fold`: the site's wash had dried and it is
 /// wet again: px joins the layer under, and the new wash settles over it (a third wash
@@ -40,35 +41,57 @@ inline constexpr float kLiftingWater = 0.5f;
 /// its water: a drying film holding what it lifted would hold concentrations that
 /// advection, which moves concentrations, would spread as far more pigment than there
 /// is.) A dry site is left as it is. Branch-free: both sides computed, then selected.
-[[gnu::always_inline]] inline void exchange_site(bool fold, float rho, float height, const ExchangeRates& r,
-                                                 float& pf, float& px, float& under, float& h)
+/// The rule in two parts: exchange_site what the site's pigments share, then
+/// exchange_pigment for each.
+/// What every pigment of a site shares in exchange_pigment: computed once per site (and
+/// held in registers by the fast kernels, which otherwise reload it after each
+/// pigment's stores).
+struct ExchangeSite {
+    bool wet, fold;
+    float height;
+    float water, per_water;  ///< rho where wet (1 where dry), and its reciprocal
+    float film;              ///< min(water / kLiftingWater, 1): a thin film lifts less
+};
+
+[[gnu::always_inline]] inline ExchangeSite exchange_site(bool fold, float rho, float height)
 {
-    const bool wet = rho > 0.f;
-    const float top = fold ? 0.f : px, below = fold ? under + px : under;
-    const float water = wet ? rho : 1.f;
-    const float suspended = pf * water;
-    const float settle = r.settle * (1.f - height * r.granularity);
-    const float lift = r.lift * (1.f + (height - 1.f) * r.granularity);
-    const float film = water * (1.f / kLiftingWater);
-    const float lifting = (lift < 1.f ? lift : 1.f) * (film < 1.f ? film : 1.f);
+    ExchangeSite s;
+    s.wet = rho > 0.f;
+    s.fold = fold;
+    s.height = height;
+    s.water = select(s.wet, rho, 1.f);
+    s.per_water = 1.f / s.water;
+    const float film = s.water * (1.f / kLiftingWater);
+    s.film = film < 1.f ? film : 1.f;
+    return s;
+}
+
+[[gnu::always_inline]] inline void exchange_pigment(const ExchangeSite& s, const ExchangeRates& r, float& pf,
+                                                    float& px, float& under, float& h)
+{
+    const float top = select(s.fold, 0.f, px), below = select(s.fold, under + px, under);
+    const float suspended = pf * s.water;
+    const float settle = r.settle * (1.f - s.height * r.granularity);
+    const float lift = r.lift * (1.f + (s.height - 1.f) * r.granularity);
+    const float lifting = (lift < 1.f ? lift : 1.f) * s.film;
     const float down = (settle < 1.f ? settle : 1.f) * suspended;
-    const float rewet = r.rewet_lift * (1.f + (height - 1.f) * r.granularity);
-    const float up = lifting * top, up_under = fold ? (rewet < 1.f ? rewet : 1.f) * below : 0.f;
+    const float rewet = r.rewet_lift * (1.f + (s.height - 1.f) * r.granularity);
+    const float up = lifting * top, up_under = select(s.fold, (rewet < 1.f ? rewet : 1.f) * below, 0.f);
     const float moved = down - up - up_under;  // onto the paper, net
-    // (x 1/water: the reciprocal is the same for every pigment of the site, computed once)
     const float fixed_after = top + (down - up), under_after = below - up_under;
-    const float flow_after = (suspended - moved) * (1.f / water), h_after = h + moved;
-    px = wet ? fixed_after : px;
-    under = wet ? under_after : under;
-    pf = wet ? flow_after : pf;
-    h = wet ? (h_after > 0.f ? h_after : 0.f) : h;  // h counts the settled matter
+    const float flow_after = (suspended - moved) * s.per_water, h_after = h + moved;
+    // (selects, not `wet ? a : b` stores: those the vectoriser makes masked stores)
+    px = select(s.wet, fixed_after, px);
+    under = select(s.wet, under_after, under);
+    pf = select(s.wet, flow_after, pf);
+    h = select(s.wet, h_after > 0.f ? h_after : 0.f, h);  // h counts the settled matter
 }
 
 /// The site's `dried` flag after its step: set where it held water at the step's start
 /// (`active`) and is dry now, cleared where it is wet.
 [[gnu::always_inline]] inline float dried_after(bool active, float rho, float dried)
 {
-    return rho > 0.f ? 0.f : active ? 1.f : dried;
+    return select(rho > 0.f, 0.f, select(active, 1.f, dried));
 }
 
 }  // namespace inkplay::sim

@@ -55,6 +55,43 @@ namespace {
     trim = select(on, kept < r ? r : kept, kept);  // std::max(kept, r)
 }
 
+/// Whether some site of [x0, x1) is wet again over a dried wash (pigment_exchange.h's
+/// `fold`): only then do the layers under change.
+[[gnu::always_inline]] inline bool any_folds(const float* rho, const float* dried, int x0, int x1)
+{
+    int any = 0;
+    for (int x = x0; x < x1; ++x)
+        any |= int(rho[x] > 0.f) & int(dried[x] != 0.f);
+    return any != 0;
+}
+
+/// A palette's N pigments settle and lift over [x0, x1) (exchange_site); Folds: some
+/// site of the row folds its wash under (any_folds), else `fold` is false throughout
+/// and the layers under stay out of the loop (fold false leaves them as they are: the
+/// same bits).
+template <bool Folds, int N>
+[[gnu::always_inline]] inline void exchange_sites(const float* rho, const float* rho_prev, const float* relief,
+                                                  const ExchangeRates* rates, float* const* flow, float* const* px,
+                                                  float* const* under, float* h, float* dried, int x0, int x1)
+{
+#pragma GCC ivdep
+    for (int x = x0; x < x1; ++x) {
+        const bool on = (rho_prev[x] > 0.f) | (rho[x] > 0.f);
+        const bool fold = Folds && ((rho[x] > 0.f) & (dried[x] != 0.f));
+        // (the site's values in locals: through the pointers GCC would reload them after
+        // each pigment's stores, which it cannot prove do not alias them)
+        const ExchangeSite site = exchange_site(fold, rho[x], relief[x]);
+        float settled = h[x];
+        each_constituent<N>([&](auto c) __attribute__((always_inline)) {
+            float unused = 0.f;  // (no fold: the layer under is neither read nor changed)
+            float& below = Folds ? under[c][x] : unused;
+            exchange_pigment(site, rates[c], flow[c][x], px[c][x], below, settled);
+        });
+        h[x] = settled;
+        dried[x] = dried_after(on, rho[x], dried[x]);
+    }
+}
+
 /// fixture_row for the default ink's constituents: one loop, each site's rate and
 /// settled amount in registers; Directed: the rates from their planes (art direction);
 /// Exchange: a palette's three pigments then settle and lift (pigment_exchange.h).
@@ -105,17 +142,12 @@ template <bool Directed, bool Exchange>
     }
     if constexpr (Exchange) {
         // Then the palette's pigments, site by site (a loop of its own: in the one above
-        // GCC falls back to scalar code).
-        const float* before = rho_prev;
-#pragma GCC ivdep
-        for (int x = x0; x < x1; ++x) {
-            const bool on = (before[x] > 0.f) | (rho[x] > 0.f);
-            const bool fold = (rho[x] > 0.f) & (dried[x] != 0.f);
-            each_constituent<pigments>([&](auto c) __attribute__((always_inline)) {
-                exchange_site(fold, rho[x], relief[x], rates[c], out[c][x], px[c][x], under[c][x], h[x]);
-            });
-            dried[x] = dried_after(on, rho[x], dried[x]);
-        }
+        // GCC falls back to scalar code); a row where no dried wash is wetted again (most
+        // rows of most steps) takes the loop that leaves the layers under alone.
+        if (any_folds(rho, dried, x0, x1))
+            exchange_sites<true, pigments>(rho, rho_prev, relief, rates, out, px, under, h, dried, x0, x1);
+        else
+            exchange_sites<false, pigments>(rho, rho_prev, relief, rates, out, px, under, h, dried, x0, x1);
     }
 }
 
@@ -218,7 +250,8 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
                 const ExchangeRates r = rates[c];
 #pragma GCC ivdep
                 for (int j = 0; j < n; ++j)
-                    exchange_site(fold[j] != 0, rho[b0 + j], relief[j], r, pf_out[j], px[j], under[j], h[b0 + j]);
+                    exchange_pigment(exchange_site(fold[j] != 0, rho[b0 + j], relief[j]), r, pf_out[j], px[j],
+                                     under[j], h[b0 + j]);
             }
 #pragma GCC ivdep
             for (int j = 0; j < n; ++j)

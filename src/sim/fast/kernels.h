@@ -19,15 +19,6 @@
 
 namespace inkplay::sim::fast {
 
-/// `c ? a : b` as bit operations: always both computed, no branch the vectoriser
-/// would have to if-convert (it will not turn a store it thinks conditional into an
-/// unconditional one). Exactly the bits of a or of b.
-[[gnu::always_inline]] inline float select(bool c, float a, float b)
-{
-    const std::uint32_t m = 0u - std::uint32_t(c);
-    return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & m) | (std::bit_cast<std::uint32_t>(b) & ~m));
-}
-
 /// smoothstep(0, edge, x) (sim/math.h) branch-free: both sides computed, an empty
 /// range (edge <= 0) a step at 0. The same bits.
 [[gnu::always_inline]] inline float smoothstep_from_zero(float edge, float x)
