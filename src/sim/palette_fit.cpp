@@ -192,6 +192,17 @@ void fit_colour(const Palette& palette, const std::array<float, 3>& rgb, float* 
         std::copy(next, next + n, amounts);
         now = d;
     }
+    // A colour darker than the palette's mixes can show draws the fit to ever more
+    // pigment (an Indian red and cerulean palette fitted black as 4.8 and 8 units): past
+    // kMaxFitAmount a pigment darkens nothing an 8-bit step would show, and so much
+    // pigment would flood the paper. The amounts are scaled down together (the mix's
+    // hue kept) so that none exceeds it.
+    float most = 0.f;
+    for (int j = 0; j < n; ++j)
+        most = std::max(most, amounts[j]);
+    if (most > kMaxFitAmount)
+        for (int j = 0; j < n; ++j)
+            amounts[j] *= kMaxFitAmount / most;
 }
 
 PaletteTable::PaletteTable(const Palette& palette) : m_pigments(int(palette.pigments.size()))

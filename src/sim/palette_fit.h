@@ -18,6 +18,10 @@ struct Palette {
     static constexpr int kMaxPigments = 8;
 };
 
+/// The most of one pigment a fitted colour holds: two units (one unit of a dye passes 2 %
+/// of its channel twice, two units 0.04 %: darker than an 8-bit step of the paper).
+inline constexpr float kMaxFitAmount = 2.f;
+
 /// The reflectance of a layer holding `amounts` of each pigment (one unit of amount is
 /// one unit of Curtis' layer thickness), lying on the paper.
 std::array<float, 3> palette_colour(const Palette& palette, const float* amounts);
@@ -27,7 +31,8 @@ std::array<float, 3> palette_colour(const Palette& palette, const float* amounts
 /// absorption space, -ln(R / paper) / 2 = sum of amount x K (exact for pigments that
 /// do not scatter), then two Gauss-Newton steps on the layer's real reflectance, each
 /// a non-negative least-squares problem again. A colour the palette cannot show gets
-/// the nearest it can.
+/// the nearest it can, with no pigment's amount above kMaxFitAmount (all scaled down
+/// together, keeping the mix, where the fit wanted more).
 void fit_colour(const Palette& palette, const std::array<float, 3>& rgb, float* amounts);
 
 /// fit_colour tabulated over the colour cube, for the millions of pixels of a frame:

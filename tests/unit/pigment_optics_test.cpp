@@ -175,6 +175,17 @@ TEST_CASE("the_palette_fit_reproduces_the_colours_its_pigments_can_show")
         CHECK(sum / n < mean_below);
         CHECK(most < worst_below);
     }
+    // A colour darker than a palette's mixes: bounded amounts, at the bound, the darkest
+    // mix of that hue the bound allows (uncapped, this palette fitted them with up to 5
+    // and 8 units of cerulean).
+    const sim::Palette two = palette_of({"indian-red", "cerulean-blue"});
+    for (const std::array<float, 3>& dark : {std::array{0.02f, 0.002f, 0.002f}, std::array{0.f, 0.f, 0.f}}) {
+        float fitted[sim::Palette::kMaxPigments];
+        sim::fit_colour(two, dark, fitted);
+        const float most = std::max(fitted[0], fitted[1]);
+        MESSAGE("a colour out of reach: amounts " << fitted[0] << ", " << fitted[1]);
+        CHECK(most == doctest::Approx(sim::kMaxFitAmount).epsilon(1e-6));
+    }
 }
 
 TEST_CASE("the_palette_table_gives_the_fit_between_its_nodes")
