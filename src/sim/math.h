@@ -21,6 +21,12 @@ inline float lerpf(float a, float b, float t) { return a + (b - a) * t; }
     return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & m) | (std::bit_cast<std::uint32_t>(b) & ~m));
 }
 
+/// `c ? a : 0` as one bit operation (select with a zero).
+[[gnu::always_inline]] inline float keep_if(bool c, float a)
+{
+    return std::bit_cast<float>(std::bit_cast<std::uint32_t>(a) & (0u - std::uint32_t(c)));
+}
+
 /// GLSL smoothstep; an empty edge range (e0 == e1) is a step at e0.
 inline float smoothstep(float e0, float e1, float x)
 {

@@ -14,7 +14,9 @@ int exchange_rates(const InkParams& p, ExchangeRates* out)
     for (const Pigment& pigment : p.palette->pigments) {
         const float settle = p.pigment_rate * pigment.density;
         const float staining = std::max(pigment.staining, 1e-6f);
-        out[n++] = {settle, settle / staining, pigment.granularity, p.lift_share / staining};
+        const float lift = settle / staining, rewet = p.lift_share / staining, g = pigment.granularity;
+        // (1 + (h - 1) g) = (1 - g) + h g
+        out[n++] = {settle, -settle * g, lift * (1.f - g), lift * g, rewet * (1.f - g), rewet * g};
     }
     return n;
 }
