@@ -317,8 +317,11 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
 }
 
 /// Pigments' cost (docs/pigments.md): the fully wet HD step carrying N = 1, 3, 6 of a
-/// palette's pigments (their settling and lifting included), and today's C, M, Y without
-/// a palette, measured in turns so that the machine's drift falls on all.
+/// palette's pigments (their settling and lifting included) against today's C, M, Y
+/// without a palette. Steps in turns, one of each case a round, each case's time the
+/// ratio to the C, M, Y step of its own round (the machine's drift falls on both), the
+/// median over the rounds with its quartiles; a second C, M, Y shot, measured the same
+/// way, gives the noise (the A/A band).
 std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
 {
     const char* library[] = {"french-ultramarine", "burnt-umber", "hansa-yellow",
@@ -326,9 +329,9 @@ std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
     struct Case {
         int n;
         bool palette;
-        double best = 1e30;
+        std::vector<double> times, ratios;
     };
-    std::vector<Case> cases = {{3, false}, {1, true}, {3, true}, {6, true}};
+    std::vector<Case> cases = {{3, false}, {3, false}, {1, true}, {3, true}, {6, true}};
     std::vector<sim::Simulation> sims;
     for (const Case& c : cases) {
         sim::InkParams p = bench_params();
@@ -341,18 +344,34 @@ std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
         }
         sims.push_back(wet_simulation(w, h, [](int, int) { return true; }, p, sim::Channels{c.n}));
     }
-    for (int round = 0; round < (quick ? 1 : 3); ++round)
-        for (size_t i = 0; i < cases.size(); ++i)
-            cases[i].best = std::min(cases[i].best, time_per_step([&] { sims[i].step(); }, 2, quick ? 1 : 3));
+    for (int round = 0; round < (quick ? 2 : 24); ++round) {
+        for (size_t i = 0; i < cases.size(); ++i) {
+            const auto t0 = Clock::now();
+            sims[i].step();
+            cases[i].times.push_back(seconds_since(t0));
+        }
+        for (Case& c : cases)
+            c.ratios.push_back(c.times.back() / cases[0].times.back());
+    }
+    auto quartiles = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return std::array<double, 3>{v[v.size() / 4], v[v.size() / 2], v[(3 * v.size()) / 4]};
+    };
     std::vector<Result> results;
-    for (const Case& c : cases) {
-        Result r = make("pigments", w, h, threads, c.best, sim::bytes_per_site_step(sim::Channels{c.n}, !g_reference));
-        r.note = c.palette ? OIIO::Strutil::fmt::format("  (N = {} of a palette: {:.2f} of C, M, Y's step; {} B/site held)",
-                                                         c.n, c.best / cases[0].best,
-                                                         sim::Simulation::bytes_per_site(sims[&c - &cases[0]].params(),
-                                                                                         sim::Channels{c.n}))
-                           : OIIO::Strutil::fmt::format("  (C, M, Y, no palette; {} B/site held)",
-                                                        sim::Simulation::bytes_per_site(sim::Channels{c.n}));
+    for (size_t i = 0; i < cases.size(); ++i) {
+        if (i == 1)
+            continue;  // (the control: its ratios are the first case's note)
+        const Case& c = cases[i];
+        Result r = make("pigments", w, h, threads, median(c.times), sim::bytes_per_site_step(sim::Channels{c.n}, !g_reference));
+        const auto q = quartiles(c.ratios), noise = quartiles(cases[1].ratios);
+        const size_t held = c.palette ? sim::Simulation::bytes_per_site(sims[i].params(), sim::Channels{c.n})
+                                      : sim::Simulation::bytes_per_site(sim::Channels{c.n});
+        r.note = c.palette ? OIIO::Strutil::fmt::format("  (N = {} of a palette: {:.2f} of C, M, Y's step, quartiles "
+                                                         "{:.2f}-{:.2f}; {} B/site held)",
+                                                         c.n, q[1], q[0], q[2], held)
+                           : OIIO::Strutil::fmt::format("  (C, M, Y, no palette; {} B/site held; a second C, M, Y "
+                                                        "shot: {:.2f}, quartiles {:.2f}-{:.2f}: the noise)",
+                                                        held, noise[1], noise[0], noise[2]);
         results.push_back(r);
     }
     return results;
