@@ -208,27 +208,28 @@ struct Sums {
     double n = 0, px = 0, py = 0, qx = 0, qy = 0, pp = 0, pq = 0, cross = 0;
 };
 
-/// Least squares of q = s R p + t over the sites `use` keeps, summed by rows in a fixed
+/// Least squares of q = s R p + t over the sites `use_site` keeps, summed by rows in a fixed
 /// order (the same bits for any thread count). One site in four (every other row and
 /// column) is plenty for four unknowns, and four times cheaper.
 template <typename Use> sim::Affine fit_similarity(const Field& b, Use&& use_site)
 {
     const int w = b.dx.width(), h = b.dx.height();
-    auto use = [&](int x, int y) { return (x & 1) == 0 && (y & 1) == 0 && use_site(x, y); };
+    // (Only the even rows and columns are visited: the odd rows' sums stay zero, added
+    // in their places as before.)
     // Two passes: the means, then the centred moments (stable for large coordinates).
     std::vector<Sums> rows(static_cast<size_t>(h));
-    sim::parallel_for_index(size_t(h), [&](size_t yi) {
-        const int y = int(yi);
+    sim::parallel_for_index(size_t(h + 1) / 2, [&](size_t half) {
+        const int y = int(2 * half);
         Sums s;
-        for (int x = 0; x < w; ++x)
-            if (use(x, y)) {
+        for (int x = 0; x < w; x += 2)
+            if (use_site(x, y)) {
                 s.n += 1;
                 s.px += x;
                 s.py += y;
                 s.qx += x + double(b.dx.at(x, y));
                 s.qy += y + double(b.dy.at(x, y));
             }
-        rows[yi] = s;
+        rows[size_t(y)] = s;
     });
     Sums mean;
     for (const Sums& r : rows) {
@@ -237,18 +238,18 @@ template <typename Use> sim::Affine fit_similarity(const Field& b, Use&& use_sit
     if (mean.n < 3)
         return {};
     const double mpx = mean.px / mean.n, mpy = mean.py / mean.n, mqx = mean.qx / mean.n, mqy = mean.qy / mean.n;
-    sim::parallel_for_index(size_t(h), [&](size_t yi) {
-        const int y = int(yi);
+    sim::parallel_for_index(size_t(h + 1) / 2, [&](size_t half) {
+        const int y = int(2 * half);
         Sums s;
-        for (int x = 0; x < w; ++x)
-            if (use(x, y)) {
+        for (int x = 0; x < w; x += 2)
+            if (use_site(x, y)) {
                 const double px = x - mpx, py = y - mpy;
                 const double qx = x + double(b.dx.at(x, y)) - mqx, qy = y + double(b.dy.at(x, y)) - mqy;
                 s.pp += px * px + py * py;
                 s.pq += px * qx + py * qy;
                 s.cross += px * qy - py * qx;
             }
-        rows[yi] = s;
+        rows[size_t(y)] = s;
     });
     Sums m;
     for (const Sums& r : rows) {

@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "image/vector_clones.h"
+#include "sim/stream_link.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,12 +41,9 @@ inline float sample(const Plane& t, const Tap& x, const Tap& y)
 double mean_of(const Plane& t)
 {
     std::vector<double> rows(size_t(t.height()));
-    parallel_for_index(rows.size(), [&](size_t y) {
-        double sum = 0;
-        for (int x = 0; x < t.width(); ++x)
-            sum += t.at(x, int(y));
-        rows[y] = sum;
-    });
+    // (each row in row_sum's fixed order: sixteen partial sums in flight, not one chain
+    // of dependent additions: four textures a carry)
+    parallel_for_index(rows.size(), [&](size_t y) { rows[y] = row_sum(t.row(int(y)), t.width()); });
     double sum = 0;
     for (double r : rows)
         sum += r;
@@ -61,37 +59,84 @@ bool any_above_zero(const Plane& p)
     return false;
 }
 
+/// The taps of one site: where its four neighbours are in the (periodic) textures
+/// (periodic_tap and sample written out so that the loop vectorises), and the fractions.
+[[gnu::always_inline]] inline void paper_taps(float px, float py, int tw, int th, float inv_tw, float inv_th,
+                                              std::int32_t stride, std::int32_t& ia, std::int32_t& ib,
+                                              std::int32_t& ic, std::int32_t& id, float& f, float& g)
+{
+    const float fx0 = std::floor(px), fy0 = std::floor(py);
+    int x0 = int(fx0 - float(tw) * std::floor(fx0 * inv_tw)), y0 = int(fy0 - float(th) * std::floor(fy0 * inv_th));
+    x0 -= x0 >= tw ? tw : 0;
+    x0 += x0 < 0 ? tw : 0;
+    y0 -= y0 >= th ? th : 0;
+    y0 += y0 < 0 ? th : 0;
+    const int x1 = x0 + 1 == tw ? 0 : x0 + 1, y1 = y0 + 1 == th ? 0 : y0 + 1;
+    f = px - fx0;
+    g = py - fy0;
+    ia = y0 * stride + x0, ib = y0 * stride + x1, ic = y1 * stride + x0, id = y1 * stride + x1;
+}
+
+[[gnu::always_inline]] inline float bilinear(float a, float b, float c, float d, float f, float g)
+{
+    const float top = a + f * (b - a), bottom = c + f * (d - c);
+    return top + g * (bottom - top);
+}
+
+/// Sites of a row sample_row takes at a time (their taps in arrays on the stack).
+constexpr int kSampleBlock = 256;
+
 /// The four textures sampled along a row at the coordinates (px, py): bilinear,
-/// periodic (periodic_tap and sample written out so that the row vectorises into
-/// gathers); the taps are found once for all four (each texture's value is what
-/// sampling it alone gives, bit for bit).
+/// periodic; the taps found once for all four (each texture's value is what sampling
+/// it alone gives, bit for bit). Carried paper coordinates move together, so a row's
+/// sites mostly read side by side: runs whose taps follow on from each other (no wrap
+/// between) load their neighbours as vectors, the rest gather them one by one. The same
+/// arithmetic either way.
 INKPLAY_VECTOR_CLONES
 void sample_row(const float* const texture[4], std::int32_t stride, int tw, int th, const float* px, const float* py,
                 float* const out[4], int width)
 {
     const float inv_tw = 1.f / float(tw), inv_th = 1.f / float(th);
     const float *t0 = texture[0], *t1 = texture[1], *t2 = texture[2], *t3 = texture[3];
-    float *o0 = out[0], *o1 = out[1], *o2 = out[2], *o3 = out[3];
+    for (int b0 = 0; b0 < width; b0 += kSampleBlock) {
+        const int n = std::min(kSampleBlock, width - b0);
+        std::int32_t ia[kSampleBlock], ib[kSampleBlock], ic[kSampleBlock], id[kSampleBlock];
+        float f[kSampleBlock], g[kSampleBlock];
 #pragma GCC ivdep
-    for (int x = 0; x < width; ++x) {
-        const float fx0 = std::floor(px[x]), fy0 = std::floor(py[x]);
-        int x0 = int(fx0 - float(tw) * std::floor(fx0 * inv_tw)), y0 = int(fy0 - float(th) * std::floor(fy0 * inv_th));
-        x0 -= x0 >= tw ? tw : 0;
-        x0 += x0 < 0 ? tw : 0;
-        y0 -= y0 >= th ? th : 0;
-        y0 += y0 < 0 ? th : 0;
-        const int x1 = x0 + 1 == tw ? 0 : x0 + 1, y1 = y0 + 1 == th ? 0 : y0 + 1;
-        const float f = px[x] - fx0, g = py[x] - fy0;
-        const std::int32_t ia = y0 * stride + x0, ib = y0 * stride + x1, ic = y1 * stride + x0, id = y1 * stride + x1;
-        const auto bilinear = [&](const float* t) __attribute__((always_inline)) {
-            const float a = t[ia], b = t[ib], c = t[ic], d = t[id];
-            const float top = a + f * (b - a), bottom = c + f * (d - c);
-            return top + g * (bottom - top);
-        };
-        o0[x] = bilinear(t0);
-        o1[x] = bilinear(t1);
-        o2[x] = bilinear(t2);
-        o3[x] = bilinear(t3);
+        for (int j = 0; j < n; ++j)
+            paper_taps(px[b0 + j], py[b0 + j], tw, th, inv_tw, inv_th, stride, ia[j], ib[j], ic[j], id[j], f[j], g[j]);
+        float *o0 = out[0] + b0, *o1 = out[1] + b0, *o2 = out[2] + b0, *o3 = out[3] + b0;
+        int j = 0;
+        while (j < n) {
+            // A run: each site's taps one on from the last one's, right and below with no
+            // wrap; else the sites up to the next such pair, gathered.
+            auto side_by_side = [&](int k) { return ib[k] == ia[k] + 1 && ic[k] == ia[k] + stride && id[k] == ic[k] + 1; };
+            int end = j + 1;
+            if (side_by_side(j)) {
+                while (end < n && ia[end] == ia[j] + (end - j) && side_by_side(end))
+                    ++end;
+                const std::int32_t base = ia[j] - j;
+                const float *a0 = t0 + base, *a1 = t1 + base, *a2 = t2 + base, *a3 = t3 + base;
+#pragma GCC ivdep
+                for (int k = j; k < end; ++k) {
+                    o0[k] = bilinear(a0[k], a0[k + 1], a0[k + stride], a0[k + stride + 1], f[k], g[k]);
+                    o1[k] = bilinear(a1[k], a1[k + 1], a1[k + stride], a1[k + stride + 1], f[k], g[k]);
+                    o2[k] = bilinear(a2[k], a2[k + 1], a2[k + stride], a2[k + stride + 1], f[k], g[k]);
+                    o3[k] = bilinear(a3[k], a3[k + 1], a3[k + stride], a3[k + stride + 1], f[k], g[k]);
+                }
+            } else {
+                while (end < n && !side_by_side(end))
+                    ++end;
+#pragma GCC ivdep
+                for (int k = j; k < end; ++k) {
+                    o0[k] = bilinear(t0[ia[k]], t0[ib[k]], t0[ic[k]], t0[id[k]], f[k], g[k]);
+                    o1[k] = bilinear(t1[ia[k]], t1[ib[k]], t1[ic[k]], t1[id[k]], f[k], g[k]);
+                    o2[k] = bilinear(t2[ia[k]], t2[ib[k]], t2[ic[k]], t2[id[k]], f[k], g[k]);
+                    o3[k] = bilinear(t3[ia[k]], t3[ib[k]], t3[ic[k]], t3[id[k]], f[k], g[k]);
+                }
+            }
+            j = end;
+        }
     }
 }
 

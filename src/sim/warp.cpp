@@ -1,7 +1,9 @@
 #include "sim/warp.h"
 
 #include "image/vector_clones.h"
+#include "sim/math.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace inkplay::sim {
@@ -18,18 +20,20 @@ void sampler_row(const float* dx, const float* dy, const std::uint8_t* fresh, in
     for (int x = 0; x < width; ++x) {
         const float sx = float(x) + dx[x], sy = float(y) + dy[x];
         // Inside: at most half a site past the edge (NaN is not), and not fresh.
-        const int reads = int(sx >= -0.5f) & int(sx <= last_x + 0.5f) & int(sy >= -0.5f) & int(sy <= last_y + 0.5f) &
-                          int(fresh[x] == 0);
-        // Half a site past the edge reads the edge (clamped).
-        const float rx = reads ? sx : 0.f, ry = reads ? sy : 0.f;
-        const float cx = rx < 0.f ? 0.f : rx > last_x ? last_x : rx, cy = ry < 0.f ? 0.f : ry > last_y ? last_y : ry;
+        const bool reads = (sx >= -0.5f) & (sx <= last_x + 0.5f) & (sy >= -0.5f) & (sy <= last_y + 0.5f) &
+                           (fresh[x] == 0);
+        // Half a site past the edge reads the edge (clamped). (Selects and min/max, not
+        // nested `? :`: with those GCC left the AVX2 and AVX-512 clones scalar.)
+        const float rx = keep_if(reads, sx), ry = keep_if(reads, sy);
+        const float cx = std::min(std::max(rx, 0.f), last_x), cy = std::min(std::max(ry, 0.f), last_y);
         const int x0 = int(cx), y0 = int(cy); // (cx, cy >= 0: truncation is floor)
         const int past = int(sx < 0.f) | int(sx > last_x) | int(sy < 0.f) | int(sy > last_y);
         const int bits = int(x0 + 1 < width) | (int(y0 + 1 < height) << 1) | (past << 2);
-        at[x] = reads ? y0 * stride + x0 : -1;
-        fx[x] = reads ? cx - float(x0) : 0.f;
-        fy[x] = reads ? cy - float(y0) : 0.f;
-        next[x] = std::uint8_t(reads ? bits : 0);
+        const std::int32_t on = -std::int32_t(reads);  // all ones where it reads
+        at[x] = ((y0 * stride + x0) & on) | ~on;       // (-1: nothing)
+        fx[x] = keep_if(reads, cx - float(x0));
+        fy[x] = keep_if(reads, cy - float(y0));
+        next[x] = std::uint8_t(bits & on);
     }
 }
 
