@@ -293,22 +293,33 @@ sim::FrameVectors moving_vectors(int w, int h, double disc_x)
     return v;
 }
 
-/// Temporal follow's transport between two frames of a fully wet HD shot: the carry
-/// computed from both frames' vectors (motion/vectors.h), the state and the paper
-/// carried (sim/carry.h), in fully wet steps measured here.
+/// Temporal follow's transport between two frames of an HD shot: the carry computed from
+/// both frames' vectors (motion/vectors.h), the state and the paper carried
+/// (sim/carry.h), in fully wet steps measured here; for a fully wet state (the worst
+/// case) and one wet over a tenth of the frame (stroke10's ellipse: the rows its water
+/// does not reach carry only the ink, the fixture and the paper).
 std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
 {
     sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
+    const double a = w * 0.3, b = h * 0.1 / (0.3 * M_PI);
+    sim::Simulation stroke = wet_simulation(w, h, [&](int x, int y) {
+        const double dx = (x - w / 2.0) / a, dy = (y - h / 2.0) / b;
+        return dx * dx + dy * dy <= 1.0;
+    });
     const double step = time_per_step([&] { sim.step(); }, 3, quick ? 1 : 3);
     sim.mutable_state().carry_along();
+    stroke.mutable_state().carry_along();
     const sim::FrameVectors before = moving_vectors(w, h, w * 0.4), now = moving_vectors(w, h, w * 0.4 + 12);
     std::optional<sim::Carry> carry;
     const double find = time_per_step([&] { carry = motion::carry_between(&before, now, 1.f); }, quick ? 3 : 5, 1);
     const double transport =
         time_per_step([&] { sim::carry_state(sim.mutable_state(), *carry, sim::CarryRules{}); }, quick ? 3 : 5, 1);
+    const double partly =
+        time_per_step([&] { sim::carry_state(stroke.mutable_state(), *carry, sim::CarryRules{}); }, quick ? 3 : 5, 1);
     std::vector<Result> results;
     for (auto [what, t] : {std::pair{"vectors to carry", find}, {"carry the state and paper", transport},
-                           {"both", find + transport}}) {
+                           {"both", find + transport}, {"carry, wet over a tenth", partly},
+                           {"both, wet over a tenth", find + partly}}) {
         Result r = make("follow", w, h, threads, t, 0);
         r.note = OIIO::Strutil::fmt::format("  ({}: {:.1f} ms = {:.2f} fully wet steps)", what, 1e3 * t, t / step);
         results.push_back(r);

@@ -62,8 +62,8 @@ bool any_above_zero(const Plane& p)
 /// The taps of one site: where its four neighbours are in the (periodic) textures
 /// (periodic_tap and sample written out so that the loop vectorises), and the fractions.
 [[gnu::always_inline]] inline void paper_taps(float px, float py, int tw, int th, float inv_tw, float inv_th,
-                                              std::int32_t stride, std::int32_t& ia, std::int32_t& ib,
-                                              std::int32_t& ic, std::int32_t& id, float& f, float& g)
+                                              std::int32_t stride, std::int32_t& ia, std::int32_t& ib, std::int32_t& ic,
+                                              std::int32_t& id, float& f, float& g)
 {
     const float fx0 = std::floor(px), fy0 = std::floor(py);
     int x0 = int(fx0 - float(tw) * std::floor(fx0 * inv_tw)), y0 = int(fy0 - float(th) * std::floor(fy0 * inv_th));
@@ -110,7 +110,9 @@ void sample_row(const float* const texture[4], std::int32_t stride, int tw, int 
         while (j < n) {
             // A run: each site's taps one on from the last one's, right and below with no
             // wrap; else the sites up to the next such pair, gathered.
-            auto side_by_side = [&](int k) { return ib[k] == ia[k] + 1 && ic[k] == ia[k] + stride && id[k] == ic[k] + 1; };
+            auto side_by_side = [&](int k) {
+                return ib[k] == ia[k] + 1 && ic[k] == ia[k] + stride && id[k] == ic[k] + 1;
+            };
             int end = j + 1;
             if (side_by_side(j)) {
                 while (end < n && ia[end] == ia[j] + (end - j) && side_by_side(end))
@@ -140,7 +142,7 @@ void sample_row(const float* const texture[4], std::int32_t stride, int tw, int 
     }
 }
 
-}  // namespace
+} // namespace
 
 void sample_paper(const Carried& c, const PaperTextures& paper, const std::array<Plane*, 4>& target)
 {
@@ -153,8 +155,7 @@ void sample_paper(const Carried& c, const PaperTextures& paper, const std::array
     parallel_for_index(size_t(c.paper_x.height()), [&](size_t yi) {
         const int y = int(yi);
         float* const out[4] = {target[0]->row(y), target[1]->row(y), target[2]->row(y), target[3]->row(y)};
-        sample_row(texture, std::int32_t(paper.grain.stride()), tw, th, c.paper_x.row(y), c.paper_y.row(y), out,
-                   width);
+        sample_row(texture, std::int32_t(paper.grain.stride()), tw, th, c.paper_x.row(y), c.paper_y.row(y), out, width);
     });
     if (!any_above_zero(c.fade))
         return;
@@ -200,7 +201,7 @@ namespace {
     const float q = std::sqrt(e * e + hh * hh), r = std::sqrt(f * f + g * g);
     const float s1 = q + r, s2 = std::fabs(q - r);
     const float stretched = s1 / scale, squeezed = s2 > 0.f ? scale / s2 : 1e30f;
-    const float v = (stretched < squeezed ? squeezed : stretched) - 1.f;  // (std::max's choice)
+    const float v = (stretched < squeezed ? squeezed : stretched) - 1.f; // (std::max's choice)
     return (scale > 0.f) & !(s1 > 4.f * scale) ? v : 0.f;
 }
 
@@ -252,7 +253,7 @@ void regenerate(State& st, const CarryRules& rules, Plane& stretch)
     // meets (a moving thing's edge, the fresh paper that came into view), the side
     // across it is the jump between the two, not a stretch of either.
     if (w < 3 || h < 3) {
-        stretch.zero();  // (too small to tell a stretch from a seam)
+        stretch.zero(); // (too small to tell a stretch from a seam)
     } else {
         parallel_for_index(size_t(h), [&](size_t yi) {
             const int y = int(yi), lo = std::clamp(y - 1, 0, h - 3);

@@ -4,6 +4,8 @@
 #include "sim/warp.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <vector>
 
 namespace inkplay::sim {
 
@@ -26,7 +28,8 @@ bool is_still(const Carry& carry)
 
 /// Runs `jobs` in groups as large as `scratch` (each job's dst is a scratch plane),
 /// each group's results then swapped into the planes they came from.
-void warp_in_place(std::vector<std::pair<Plane*, WarpJob>> jobs, const Sampler& s, std::vector<Plane>& scratch)
+void warp_in_place(std::vector<std::pair<Plane*, WarpJob>> jobs, const Sampler& s, std::vector<Plane>& scratch,
+                   const std::vector<std::uint8_t>& reads_water)
 {
     for (size_t first = 0; first < jobs.size(); first += scratch.size()) {
         const size_t n = std::min(scratch.size(), jobs.size() - first);
@@ -36,13 +39,35 @@ void warp_in_place(std::vector<std::pair<Plane*, WarpJob>> jobs, const Sampler& 
             job.dst = &scratch[i];
             group.push_back(job);
         }
-        warp(group, s);
+        warp(group, s, &reads_water);
         for (size_t i = 0; i < n; ++i)
             std::swap(*jobs[first + i].first, scratch[i]);
     }
 }
 
 constexpr int kWarpGroup = 4; ///< planes warped in one pass (the scratch planes a carry needs)
+
+/// The rows of `st` that hold water in any form: where none does, every plane of the
+/// water (both layers, their constituents, the lattice, the velocity, the last step's
+/// water and evaporation) is 0, and so is its warp. (Each row's scan stops at its
+/// first wet site: a wet row costs little, a dry one saves the warp of ~25 planes.)
+std::vector<std::uint8_t> wet_rows(const State& st)
+{
+    std::vector<const Plane*> water = {&st.rho, &st.s, &st.rho_prev, &st.evaporated};
+    for (const Plane& f : st.f)
+        water.push_back(&f);
+    std::vector<std::uint8_t> wet(size_t(st.height()), 0);
+    parallel_for_index(wet.size(), [&](size_t y) {
+        for (const Plane* p : water) {
+            const float* row = p->row(int(y));
+            if (std::any_of(row, row + st.width(), [](float v) { return v != 0.f; })) {
+                wet[y] = 1;
+                return;
+            }
+        }
+    });
+    return wet;
+}
 
 } // namespace
 
@@ -60,15 +85,21 @@ void carry_state(State& st, const Carry& carry, const CarryRules& rules)
         p.allocate(st.width(), st.height()); // (once: then the memory it has)
     Plane s_after = std::move(scratch[kWarpGroup]), rho_after = std::move(scratch[kWarpGroup + 1]);
     scratch.resize(kWarpGroup);
+    // Rows of the result whose sources are dry: the water's planes are 0 there, not
+    // warped (most of a shot is dry paper).
+    const std::vector<std::uint8_t> reads_water = sources_wet(s, wet_rows(st));
     // The water of both layers first: their constituents are carried as amounts (per
     // unit of water before, divided by the water after), so pigment is conserved.
-    warp({{&st.s, &s_after}, {&st.rho, &rho_after}}, s);
+    constexpr bool zero_where_dry = true;
+    const WarpJob surface{&st.s, &s_after, 0.f, nullptr, nullptr, zero_where_dry},
+        lattice{&st.rho, &rho_after, 0.f, nullptr, nullptr, zero_where_dry};
+    warp({surface, lattice}, s, &reads_water);
     std::vector<std::pair<Plane*, WarpJob>> jobs;
     for (Plane& p : st.ps)
-        jobs.push_back({&p, {&p, nullptr, 0.f, &st.s, &s_after}});
+        jobs.push_back({&p, {&p, nullptr, 0.f, &st.s, &s_after, zero_where_dry}});
     for (Plane& p : st.pf)
-        jobs.push_back({&p, {&p, nullptr, 0.f, &st.rho, &rho_after}});
-    warp_in_place(std::move(jobs), s, scratch);
+        jobs.push_back({&p, {&p, nullptr, 0.f, &st.rho, &rho_after, zero_where_dry}});
+    warp_in_place(std::move(jobs), s, scratch, reads_water);
     std::swap(st.s, s_after);
     std::swap(st.rho, rho_after);
     scratch.push_back(std::move(s_after));
@@ -76,14 +107,16 @@ void carry_state(State& st, const Carry& carry, const CarryRules& rules)
     // The lattice, the flow's own planes, the fixture, the coverage.
     jobs.clear();
     for (Plane& f : st.f)
-        jobs.push_back({&f, {&f, nullptr}});
-    for (Plane* p : {&st.ux, &st.uy, &st.rho_prev, &st.evaporated, &st.h, &c.coverage})
+        jobs.push_back({&f, {&f, nullptr, 0.f, nullptr, nullptr, zero_where_dry}});
+    for (Plane* p : {&st.ux, &st.uy, &st.rho_prev, &st.evaporated})
+        jobs.push_back({p, {p, nullptr, 0.f, nullptr, nullptr, zero_where_dry}});
+    for (Plane* p : {&st.h, &c.coverage})
         jobs.push_back({p, {p, nullptr}});
     jobs.push_back({&st.rho_trim, {&st.rho_trim, nullptr, kNeverWet}});
     for (std::vector<Plane>* layer : {&st.px, &st.under})
         for (Plane& p : *layer)
             jobs.push_back({&p, {&p, nullptr}});
-    warp_in_place(std::move(jobs), s, scratch); // (six at a time now: the water planes are free)
+    warp_in_place(std::move(jobs), s, scratch, reads_water); // (six at a time now: the water planes are free)
     carry_paper(st, carry, rules, s, scratch[0]);
 }
 

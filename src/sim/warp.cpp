@@ -20,8 +20,8 @@ void sampler_row(const float* dx, const float* dy, const std::uint8_t* fresh, in
     for (int x = 0; x < width; ++x) {
         const float sx = float(x) + dx[x], sy = float(y) + dy[x];
         // Inside: at most half a site past the edge (NaN is not), and not fresh.
-        const bool reads = (sx >= -0.5f) & (sx <= last_x + 0.5f) & (sy >= -0.5f) & (sy <= last_y + 0.5f) &
-                           (fresh[x] == 0);
+        const bool reads =
+            (sx >= -0.5f) & (sx <= last_x + 0.5f) & (sy >= -0.5f) & (sy <= last_y + 0.5f) & (fresh[x] == 0);
         // Half a site past the edge reads the edge (clamped). (Selects and min/max, not
         // nested `? :`: with those GCC left the AVX2 and AVX-512 clones scalar.)
         const float rx = keep_if(reads, sx), ry = keep_if(reads, sy);
@@ -29,8 +29,8 @@ void sampler_row(const float* dx, const float* dy, const std::uint8_t* fresh, in
         const int x0 = int(cx), y0 = int(cy); // (cx, cy >= 0: truncation is floor)
         const int past = int(sx < 0.f) | int(sx > last_x) | int(sy < 0.f) | int(sy > last_y);
         const int bits = int(x0 + 1 < width) | (int(y0 + 1 < height) << 1) | (past << 2);
-        const std::int32_t on = -std::int32_t(reads);  // all ones where it reads
-        at[x] = ((y0 * stride + x0) & on) | ~on;       // (-1: nothing)
+        const std::int32_t on = -std::int32_t(reads); // all ones where it reads
+        at[x] = ((y0 * stride + x0) & on) | ~on;      // (-1: nothing)
         fx[x] = keep_if(reads, cx - float(x0));
         fy[x] = keep_if(reads, cy - float(y0));
         next[x] = std::uint8_t(bits & on);
@@ -49,14 +49,23 @@ Sampler::Sampler(const Plane& dx, const Plane& dy, const MaskPlane& fresh)
     parallel_for_index(size_t(m_height), [&](size_t yi) {
         const int y = int(yi);
         sampler_row(dx.row(y), dy.row(y), fresh.empty() ? nothing_fresh.data() : fresh.row(y), y, m_width, m_height,
-                    stride,
-                    at.row(y), fx.row(y), fy.row(y), next.row(y));
+                    stride, at.row(y), fx.row(y), fy.row(y), next.row(y));
     });
-    // The runs, row by row (each row's own list, then joined in order).
+    // The runs, row by row (each row's own list, then joined in order), and the source
+    // rows each row reads.
     std::vector<std::vector<Run>> rows(static_cast<size_t>(m_height));
+    source_rows.assign(size_t(m_height), {m_height, -1});
     parallel_for_index(size_t(m_height), [&](size_t yi) {
         const std::int32_t* a = at.row(int(yi));
         const std::uint8_t* n = next.row(int(yi));
+        int first = m_height, last = -1;
+        for (int x = 0; x < m_width; ++x)
+            if (a[x] >= 0) {
+                const int row = a[x] / stride;
+                first = std::min(first, row);
+                last = std::max(last, row + ((n[x] >> 1) & 1));
+            }
+        source_rows[yi] = {first, last};
         auto pair_from = [&](int x) { return a[x] >= 0 && (n[x] & 3) == 3; };
         std::vector<Run>& out = rows[yi];
         int x = 0;
@@ -152,16 +161,35 @@ void warp_amount_row(const float* src, const float* water, float* out, const flo
 
 } // namespace
 
-void warp(const std::vector<WarpJob>& jobs, const Sampler& s)
+std::vector<std::uint8_t> sources_wet(const Sampler& s, const std::vector<std::uint8_t>& wet)
+{
+    // (prefix counts of the wet rows: any in [first, last] in one subtraction)
+    std::vector<int> before(wet.size() + 1, 0);
+    for (size_t y = 0; y < wet.size(); ++y)
+        before[y + 1] = before[y] + (wet[y] ? 1 : 0);
+    std::vector<std::uint8_t> reads(size_t(s.height()), 0);
+    for (size_t y = 0; y < reads.size(); ++y) {
+        const auto [first, last] = s.source_rows[y];
+        reads[y] = first <= last && before[size_t(last) + 1] - before[size_t(first)] > 0;
+    }
+    return reads;
+}
+
+void warp(const std::vector<WarpJob>& jobs, const Sampler& s, const std::vector<std::uint8_t>* reads_water)
 {
     parallel_for_index(size_t(s.height()), [&](size_t yi) {
         const int y = int(yi);
         const float *fx = s.fx.row(y), *fy = s.fy.row(y);
         const std::int32_t* at = s.at.row(y);
         const std::uint8_t* next = s.next.row(y);
+        const bool dry = reads_water && !(*reads_water)[yi];
         for (const WarpJob& job : jobs) {
             const auto stride = std::int32_t(job.src->stride());
             float* out = job.dst->row(y);
+            if (dry && job.zero_where_dry) {
+                std::fill(out, out + s.width(), 0.f);
+                continue;
+            }
             for (std::uint32_t r = s.row_runs[yi]; r < s.row_runs[yi + 1]; ++r) {
                 const Sampler::Run& run = s.runs[r];
                 const int n = run.x1 - run.x0;
@@ -172,8 +200,7 @@ void warp(const std::vector<WarpJob>& jobs, const Sampler& s)
                                     job.water_after->row(y), fx, fy, run.x0, run.x1, stride);
                 else if (job.water)
                     warp_amount_row(job.src->row(0), job.water->row(0), out + run.x0, job.water_after->row(y) + run.x0,
-                                    at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, n,
-                                    stride);
+                                    at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, n, stride);
                 else
                     warp_row(job.src->row(0), out + run.x0, at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, n,
                              stride, job.fresh_value);

@@ -9,6 +9,7 @@
 #include "sim/planes.h"
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace inkplay::sim {
@@ -41,6 +42,8 @@ class Sampler {
     };
     std::vector<Run> runs;
     std::vector<std::uint32_t> row_runs; ///< row y's runs are runs[row_runs[y] .. row_runs[y + 1])
+    /// The source rows row y reads: [first, last] (first > last: none).
+    std::vector<std::pair<int, int>> source_rows;
 
     static constexpr size_t bytes_per_site = sizeof(std::int32_t) + 2 * sizeof(float) + sizeof(std::uint8_t);
 
@@ -60,9 +63,18 @@ struct WarpJob {
     float fresh_value = 0.f;
     const Plane* water = nullptr;
     const Plane* water_after = nullptr;
+    /// The plane is 0 wherever no water is: a row whose sources hold none (`reads_water`
+    /// below) is 0, not warped.
+    bool zero_where_dry = false;
 };
 /// Every job, row by row: the sampler's row is read once for all of them (it stays in
-/// the cache), which is what makes carrying a state's ~40 planes affordable.
-void warp(const std::vector<WarpJob>& jobs, const Sampler& s);
+/// the cache), which is what makes carrying a state's ~40 planes affordable. With
+/// `reads_water` (one flag a row of the result: some site of it reads a source row that
+/// holds water; sources_wet), the jobs that are zero where dry fill the other rows
+/// with 0: what the warp of their zeros gives, bit for bit.
+void warp(const std::vector<WarpJob>& jobs, const Sampler& s, const std::vector<std::uint8_t>* reads_water = nullptr);
+
+/// Which rows of the result of a warp by `s` read a source row for which `wet` is set.
+std::vector<std::uint8_t> sources_wet(const Sampler& s, const std::vector<std::uint8_t>& wet);
 
 } // namespace inkplay::sim

@@ -129,6 +129,51 @@ TEST_CASE("an_integer_translation_carries_ink_water_and_paper_exactly")
         }
 }
 
+TEST_CASE("rows_whose_sources_hold_no_water_are_left_unwarped_with_the_bits_of_the_warp")
+{
+    // Which rows of the result read a wet row: shifted down by 0.75, row y reads rows
+    // floor(y - 0.75) and the one below.
+    const sim::Carry shift = translation(16, 24, 0.f, 0.75f);
+    const sim::Sampler sampler(shift.dx, shift.dy, shift.fresh);
+    std::vector<std::uint8_t> wet(24, 0);
+    wet[10] = 1;
+    const std::vector<std::uint8_t> reads = sim::sources_wet(sampler, wet);
+    for (int y = 0; y < 24; ++y)
+        CHECK_MESSAGE(bool(reads[size_t(y)]) == (y == 10 || y == 11), "row " << y);
+    // A disc in the middle (rows above and below it dry), and water in forms the water's
+    // own planes hardly show: distributions that cancel at a site with no density, and
+    // evaporation where the water left. The carry skips the dry rows' water; every plane
+    // must still be its warp, bit for bit.
+    sim::Simulation sim = wet_disc(64, 72);
+    sim::State& st = sim.mutable_state();
+    st.f[1].at(20, 4) = 0.01f, st.f[3].at(20, 4) = -0.01f;
+    st.evaporated.at(40, 66) = 0.002f;
+    std::vector<std::pair<std::string, image::Plane>> before;
+    for (int i = 0; i < sim::d2q9::q; ++i)
+        before.push_back({"f" + std::to_string(i), st.f[size_t(i)]});
+    before.push_back({"ux", st.ux});
+    before.push_back({"evaporated", st.evaporated});
+    before.push_back({"rho_prev", st.rho_prev});
+    const sim::Carry carry = translation(64, 72, 1.5f, 0.75f);
+    sim::carry_state(st, carry, {});
+    const sim::Sampler s(carry.dx, carry.dy, carry.fresh);
+    auto carried = [&](const std::string& name) -> const image::Plane& {
+        if (name == "ux")
+            return st.ux;
+        if (name == "evaporated")
+            return st.evaporated;
+        if (name == "rho_prev")
+            return st.rho_prev;
+        return st.f[size_t(std::stoi(name.substr(1)))];
+    };
+    for (const auto& [name, plane] : before) {
+        image::Plane expected(64, 72);
+        sim::warp(plane, expected, s, 0.f);
+        CHECK_MESSAGE(same_bits(carried(name), expected), name);
+    }
+    CHECK(st.f[1].at(21, 5) != 0.f);  // (the stray distributions went along)
+}
+
 TEST_CASE("a_fractional_translation_conserves_water_and_every_pigment")
 {
     sim::Simulation sim = wet_disc(64, 56);
