@@ -208,8 +208,9 @@ std::vector<ParamDef> make_table()
         real("paperColour", "1, 1, 1", closed(0, 1, "a reflectance"), pigment,
              "the paper's reflectance (R, G, B) under a palette's pigments", {}, 3),
         // --- Run ---
-        integer("simStepExit", "0", closed(0, 1e9, "a step count (a billion steps: years of a farm)"), run,
-                "steps to run; 0: through the last input frame, or 200 for a single image"),
+        integer("simStepExit", "0", closed(0, 1e9, "a frame count (a billion frames: years of a farm)"), run,
+                "output frames to run (the thesis' steps: each runs stepsPerFrame simulation steps); 0: through the "
+                "last input frame, or 200 for a single image"),
         integer("stepsPerFrame", "1", closed(1, 100000), run, "simulation steps per output frame"),
         // --- Moving shots (docs/motion.md) ---
         choice("temporal", "accumulate", {"accumulate", "follow"}, moving,
