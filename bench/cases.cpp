@@ -1,5 +1,7 @@
 #include "cases.h"
 
+#include "anchor_lbm.h"
+
 #include "app/ink_params.h"
 #include "config/param_set.h"
 #include "motion/vectors.h"
@@ -20,6 +22,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <stdexcept>
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -128,6 +131,51 @@ Result stroke_case(int w, int h, int threads, bool quick)
     Result r = make("stroke10", w, h, threads, t, sim::bytes_per_site_step({}, !g_reference, g_tile_height));
     r.note = OIIO::Strutil::fmt::format("  ({:.1f} % wet)", 100.0 * a * b * M_PI / (double(w) * h));
     return tiled(r);
+}
+
+/// The anchor (anchor_lbm.h) on the fully wet state's lattice and paper: first its two
+/// versions compared bit for bit on a small canvas (the bench stops if they differ),
+/// then the fused one timed.
+Result anchor_case(int w, int h, int threads, bool quick)
+{
+    auto state_of = [](const sim::Simulation& sim) {
+        const sim::State& st = sim.state();
+        AnchorState a;
+        for (int i = 0; i < sim::d2q9::q; ++i)
+            a.f[size_t(i)] = st.f[size_t(i)];
+        a.rho = st.rho, a.ux = st.ux, a.uy = st.uy, a.kappa = st.kappa, a.relief = st.relief;
+        return a;
+    };
+    const sim::InkParams ip = bench_params();
+    AnchorParams p;
+    p.rho0 = ip.rho0, p.alpha = ip.alpha, p.omega = ip.omega, p.speed_limit = sim::kMaxLatticeSpeed;
+    p.epsilon_s = ip.epsilon_s, p.epsilon_b = ip.epsilon_b, p.epsilon_relief = ip.epsilon_relief;
+    p.speed_scale = ip.speed_scale;
+    {
+        // (a stain, not a flood: dry sites, edges facing dry paper, evaporation at work)
+        sim::Simulation small =
+            wet_simulation(72, 58, [](int x, int y) { return (x - 30) * (x - 30) + (y - 28) * (y - 28) < 400; });
+        AnchorParams checked = p;
+        checked.epsilon_s = 2e-4f, checked.epsilon_b = 1e-3f;
+        const std::string differs = anchor_self_check(state_of(small), checked, quick ? 20 : 60);
+        if (!differs.empty())
+            throw std::runtime_error("the anchor's fused sweep is not its plain version: " + differs);
+    }
+    sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
+    AnchorState a = state_of(sim), b = a;
+    const int band = 16;
+    const double t = time_per_step(
+        [&] {
+            fused_step(a, b, p, band);
+            std::swap(a.f, b.f), std::swap(a.rho, b.rho), std::swap(a.ux, b.ux), std::swap(a.uy, b.uy);
+        },
+        quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
+    // Read: f, kappa, relief, the starting rho; written: f, rho, ux, uy.
+    Result r = make("anchor", w, h, threads, t, (9 + 3 + 9 + 3) * 4.0);
+    r.note = OIIO::Strutil::fmt::format("  (fused sweep, bands of {} rows, the same bits as its plain version; a first "
+                                        "anchor: runtime strides, no prefetch, no streaming stores)",
+                                        band);
+    return r;
 }
 
 Result lbm_case(int w, int h, int threads, bool quick)
@@ -342,7 +390,7 @@ std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
         bool palette;
         std::vector<double> times, ratios;
     };
-    std::vector<Case> cases = {{3, false}, {3, false}, {1, true}, {3, true}, {6, true}};
+    std::vector<Case> cases = {{3, false, {}, {}}, {3, false, {}, {}}, {1, true, {}, {}}, {3, true, {}, {}}, {6, true, {}, {}}};
     std::vector<sim::Simulation> sims;
     for (const Case& c : cases) {
         sim::InkParams p = bench_params();
@@ -467,7 +515,12 @@ std::vector<Result> run_cases(int threads, const Options& options, const std::st
     if (wanted("stroke10"))
         results.push_back(stroke_case(sw, sh, threads, quick));
     if (wanted("lbm")) {
-        results.push_back(lbm_case(quick ? 192 : 3840, quick ? 108 : 2160, threads, quick));
+        const int lw = quick ? 192 : 3840, lh = quick ? 108 : 2160;
+        Result lbm = lbm_case(lw, lh, threads, quick);
+        const Result anchor = anchor_case(lw, lh, threads, quick);
+        lbm.note += OIIO::Strutil::fmt::format("  ({:.2f} of the anchor)", lbm.mlups / anchor.mlups);
+        results.push_back(lbm);
+        results.push_back(anchor);
         if (!quick)
             results.push_back(in_cache(lbm_case(256, 256, threads, quick)));
     }

@@ -7,7 +7,8 @@
 ///   inkplay-bench --json     the same as a JSON array
 ///   inkplay-bench --quick    small grids, few repetitions (a smoke test)
 ///   inkplay-bench --reference   the plain phases, to see what the fast kernels gain
-///   inkplay-bench --only CASE   one case (full, stroke10, lbm, paper, follow, pigments, direction, e2e)
+///   inkplay-bench --only CASE   one case (full, stroke10, lbm (with the anchor), paper, follow, pigments,
+///                               direction, e2e)
 ///   inkplay-bench --tile-height N   the full and stroke10 cases on tiles N rows high
 ///                                   (the traffic counted for them), to see what
 ///                                   the tile rows' extra passes cost
