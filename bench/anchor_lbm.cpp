@@ -38,7 +38,7 @@ constexpr float kWeight[kQ] = {4.f / 9, 1.f / 9, 1.f / 9, 1.f / 9, 1.f / 9, 1.f 
 [[gnu::always_inline]] inline void moments(const float* f, float& rho, float& mx, float& my)
 {
     rho = 0.f, mx = 0.f, my = 0.f;
-    #pragma GCC unroll 9
+#pragma GCC unroll 9
     for (int i = 0; i < kQ; ++i) {
         rho += f[i];
         mx += float(kEx[i]) * f[i];
@@ -59,7 +59,7 @@ constexpr float kWeight[kQ] = {4.f / 9, 1.f / 9, 1.f / 9, 1.f / 9, 1.f / 9, 1.f 
     const float low = std::min(p.omega, 1.f);
     const float omega = low + (p.omega - low) * psi;
     const float u2 = 1.5f * (ux * ux + uy * uy);
-    #pragma GCC unroll 9
+#pragma GCC unroll 9
     for (int i = 0; i < kQ; ++i) {
         const float eu = 3.f * (float(kEx[i]) * ux + float(kEy[i]) * uy);
         const float eq = kWeight[i] * (rho + rho0_psi * (eu + 0.5f * eu * eu - u2));
@@ -86,7 +86,7 @@ constexpr float kWeight[kQ] = {4.f / 9, 1.f / 9, 1.f / 9, 1.f / 9, 1.f / 9, 1.f 
     const bool evaporates = (rho > 0.f) & (rate > 0.f);
     const float after = std::max(rho - rate, 0.f);
     const float keep = after / rho;
-    #pragma GCC unroll 9
+#pragma GCC unroll 9
     for (int i = 0; i < kQ; ++i)
         f[i] = pick(evaporates, f[i] * keep, f[i]);
     rho = pick(evaporates, after, rho);
@@ -108,148 +108,155 @@ template <typename Collided>
     const int w = in.width(), h = in.height();
     float f[kQ];
     int dry_axial = 0, dry_diagonal = 0;
-    #pragma GCC unroll 9
+#pragma GCC unroll 9
     for (int i = 0; i < kQ; ++i) {
         const int sx = x - kEx[i], sy = y - kEy[i];
         const bool inside = sx >= 0 && sx < w && sy >= 0 && sy < h;
-        const float back = collided(kOpposite[i], x, y);  // (the rest population: its own, no link)
+        const float back = collided(kOpposite[i], x, y); // (the rest population: its own, no link)
         f[i] = i > 0 && inside ? pull(in.kappa.at(x, y), in.kappa.at(sx, sy), back, collided(i, sx, sy)) : back;
         const int nx = x + kEx[i], ny = y + kEy[i];
         if (i > 0 && nx >= 0 && nx < w && ny >= 0 && ny < h)
             (i <= 4 ? dry_axial : dry_diagonal) += !(in.rho.at(nx, ny) > 0.f);
     }
     update(f, dry_axial, dry_diagonal, in.relief.at(x, y), p, out.rho.at(x, y), out.ux.at(x, y), out.uy.at(x, y));
-    #pragma GCC unroll 9
+#pragma GCC unroll 9
     for (int i = 0; i < kQ; ++i)
-        out.f[size_t(i)].at(x, y) = f[i];
+        out.population(i, x, y) = f[i];
 }
 
-/// The ring of collided rows a band streams from: row y in slot y mod 3.
+/// The ring of collided rows a band streams from: lattice row y in slot y mod 3, its
+/// nine populations one row stride apart.
 struct Ring {
-    std::vector<float> rows[3][kQ];
-    explicit Ring(int w)
-    {
-        for (auto& slot : rows)
-            for (auto& r : slot)
-                r.assign(size_t(w), 0.f);
-    }
-    float* row(int i, int y) { return rows[(y % 3 + 3) % 3][i].data(); }
+    std::vector<float> data;
+    size_t stride = 0;
+    explicit Ring(size_t row_stride) : data(3 * kQ * row_stride, 0.f), stride(row_stride) {}
+    float* slot(int y) { return data.data() + size_t((y % 3 + 3) % 3) * kQ * stride; }
+    float collided(int i, int x, int y) { return slot(y)[size_t(i) * stride + size_t(x)]; }
 };
 
-INKPLAY_VECTOR_CLONES
-void collide_row(const AnchorState& in, const AnchorParams& p, int y, Ring& ring)
+/// Row y collided into the ring. S: the row stride when known at compile time (0: the
+/// planes').
+template <size_t S>
+INKPLAY_VECTOR_CLONES void collide_row(const AnchorState& in, const AnchorParams& p, int y, Ring& ring)
 {
     const int w = in.width();
-    const float* src[kQ];
-    float* dst[kQ];
-    #pragma GCC unroll 9
-    for (int i = 0; i < kQ; ++i)
-        src[i] = in.f[size_t(i)].row(y), dst[i] = ring.row(i, y);
+    const size_t st = S ? S : in.f.stride();
+    const float* src = in.f.row(9 * y);
+    float* dst = ring.slot(y);
 #pragma GCC ivdep
     for (int x = 0; x < w; ++x) {
         float f[kQ];
-        #pragma GCC unroll 9
+#pragma GCC unroll 9
         for (int i = 0; i < kQ; ++i)
-            f[i] = src[i][x];
+            f[i] = src[size_t(i) * st + size_t(x)];
         collide(f, p);
-        #pragma GCC unroll 9
+#pragma GCC unroll 9
         for (int i = 0; i < kQ; ++i)
-            dst[i][x] = f[i];
+            dst[size_t(i) * st + size_t(x)] = f[i];
     }
 }
 
 /// Streaming and the update of row y, both neighbour rows inside: its inner sites in
 /// one loop, its two end sites the general way.
-INKPLAY_VECTOR_CLONES
-void stream_row(const AnchorState& in, AnchorState& out, const AnchorParams& p, int y, Ring& ring)
+template <size_t S>
+INKPLAY_VECTOR_CLONES void stream_row(const AnchorState& in, AnchorState& out, const AnchorParams& p, int y, Ring& ring)
 {
     const int w = in.width();
-    auto collided = [&](int i, int x, int yy) { return ring.row(i, yy)[x]; };
+    const size_t st = S ? S : in.f.stride();
+    auto collided = [&](int i, int x, int yy) { return ring.collided(i, x, yy); };
     site_anywhere(in, out, p, 0, y, collided);
     if (w > 1)
         site_anywhere(in, out, p, w - 1, y, collided);
-    const float* from[kQ];  // f_i pulled from x - e_i: row y - ey_i, shifted by ex_i
-    const float* back[kQ];  // f_opposite(i) at x, in row y
-    const float* kappa_from[kQ];
-    #pragma GCC unroll 9
-    for (int i = 0; i < kQ; ++i) {
-        from[i] = ring.row(i, y - kEy[i]) - kEx[i];
-        back[i] = ring.row(kOpposite[i], y);
-        kappa_from[i] = in.kappa.row(y - kEy[i]) - kEx[i];
-    }
+    // Three slots, each population at a constant offset from its slot; the paper's and
+    // the water's rows one stride from row y's.
+    const float* slot_of[3] = {ring.slot(y - 1), ring.slot(y), ring.slot(y + 1)}; // rows y - 1, y, y + 1
     const float* kappa = in.kappa.row(y);
     const float* relief = in.relief.row(y);
-    const float *up = in.rho.row(y - 1), *at = in.rho.row(y), *down = in.rho.row(y + 1);
-    float* f_out[kQ];
-    #pragma GCC unroll 9
-    for (int i = 0; i < kQ; ++i)
-        f_out[i] = out.f[size_t(i)].row(y);
+    const float* at = in.rho.row(y);
+    float* f_out = out.f.row(9 * y);
     float *rho = out.rho.row(y), *ux = out.ux.row(y), *uy = out.uy.row(y);
+    const std::ptrdiff_t row = std::ptrdiff_t(S ? S : in.kappa.stride());
 #pragma GCC ivdep
     for (int x = 1; x < w - 1; ++x) {
         float f[kQ];
-        f[0] = back[0][x];  // (the rest: its own opposite, no link)
-        #pragma GCC unroll 9
-        for (int i = 1; i < kQ; ++i)
-            f[i] = pull(kappa[x], kappa_from[i][x], back[i][x], from[i][x]);
-        const int dry_axial = int(!(up[x] > 0.f)) + int(!(at[x + 1] > 0.f)) + int(!(down[x] > 0.f)) +
-                              int(!(at[x - 1] > 0.f));
-        const int dry_diagonal = int(!(up[x + 1] > 0.f)) + int(!(down[x + 1] > 0.f)) + int(!(down[x - 1] > 0.f)) +
-                                 int(!(up[x - 1] > 0.f));
+        f[0] = slot_of[1][x]; // (the rest: its own, no link)
+#pragma GCC unroll 9
+        for (int i = 1; i < kQ; ++i) {
+            // f_i comes from x - e_i: the slot of row y - ey_i, shifted by ex_i
+            const float from = slot_of[1 - kEy[i]][size_t(i) * st + size_t(x - kEx[i])];
+            const float back = slot_of[1][size_t(kOpposite[i]) * st + size_t(x)];
+            f[i] = pull(kappa[x], kappa[std::ptrdiff_t(x - kEx[i]) - kEy[i] * row], back, from);
+        }
+        const float *up = at - row, *down = at + row;
+        const int dry_axial =
+            int(!(up[x] > 0.f)) + int(!(at[x + 1] > 0.f)) + int(!(down[x] > 0.f)) + int(!(at[x - 1] > 0.f));
+        const int dry_diagonal =
+            int(!(up[x + 1] > 0.f)) + int(!(down[x + 1] > 0.f)) + int(!(down[x - 1] > 0.f)) + int(!(up[x - 1] > 0.f));
         update(f, dry_axial, dry_diagonal, relief[x], p, rho[x], ux[x], uy[x]);
-        #pragma GCC unroll 9
+#pragma GCC unroll 9
         for (int i = 0; i < kQ; ++i)
-            f_out[i][x] = f[i];
+            f_out[size_t(i) * st + size_t(x)] = f[i];
     }
 }
 
-}  // namespace
+template <size_t S> void fused_band(const AnchorState& in, AnchorState& out, const AnchorParams& p, int y0, int y1)
+{
+    const int w = in.width(), h = in.height();
+    thread_local std::vector<Ring> rings; // (one ring a thread, kept between steps)
+    if (rings.empty() || rings[0].stride != in.f.stride())
+        rings.assign(1, Ring(in.f.stride()));
+    Ring& ring = rings[0];
+    // The band collides the rows it streams from itself, the one above and the one below
+    // its own included (its neighbours collide them too: the same values).
+    for (int y = std::max(0, y0 - 1); y <= std::min(h - 1, y0); ++y)
+        collide_row<S>(in, p, y, ring);
+    for (int y = y0; y < y1; ++y) {
+        if (y + 1 < h)
+            collide_row<S>(in, p, y + 1, ring);
+        if (y >= 1 && y + 1 < h) {
+            stream_row<S>(in, out, p, y, ring);
+        } else {
+            auto collided = [&](int i, int x, int yy) { return ring.collided(i, x, yy); };
+            for (int x = 0; x < w; ++x)
+                site_anywhere(in, out, p, x, y, collided);
+        }
+    }
+}
+
+} // namespace
 
 void plain_step(const AnchorState& in, AnchorState& out, const AnchorParams& p)
 {
     const int w = in.width(), h = in.height();
-    std::array<image::Plane, kQ> collided = in.f;
+    AnchorState collided;
+    collided.f = in.f;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             float f[kQ];
-            #pragma GCC unroll 9
             for (int i = 0; i < kQ; ++i)
-                f[i] = collided[size_t(i)].at(x, y);
+                f[i] = collided.population(i, x, y);
             collide(f, p);
-            #pragma GCC unroll 9
             for (int i = 0; i < kQ; ++i)
-                collided[size_t(i)].at(x, y) = f[i];
+                collided.population(i, x, y) = f[i];
         }
+    const AnchorState& c = collided;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
-            site_anywhere(in, out, p, x, y, [&](int i, int sx, int sy) { return collided[size_t(i)].at(sx, sy); });
+            site_anywhere(in, out, p, x, y, [&](int i, int sx, int sy) { return c.population(i, sx, sy); });
 }
 
 void fused_step(const AnchorState& in, AnchorState& out, const AnchorParams& p, int band)
 {
-    const int w = in.width(), h = in.height();
+    const int h = in.height();
     const int bands = (h + band - 1) / band;
+    constexpr size_t k4K = 3840;
+    const bool uhd = in.f.stride() == k4K && in.kappa.stride() == k4K && in.rho.stride() == k4K;
     tbb::parallel_for(0, bands, [&](int b) {
-        thread_local std::vector<Ring> rings;  // (one ring a thread, kept between steps)
-        if (rings.empty() || int(rings[0].rows[0][0].size()) != w)
-            rings.assign(1, Ring(w));
-        Ring& ring = rings[0];
         const int y0 = b * band, y1 = std::min(h, y0 + band);
-        // The band collides the rows it streams from itself, the one above and the one
-        // below its own included (its neighbours collide them too: the same values).
-        for (int y = std::max(0, y0 - 1); y <= std::min(h - 1, y0); ++y)
-            collide_row(in, p, y, ring);
-        for (int y = y0; y < y1; ++y) {
-            if (y + 1 < h)
-                collide_row(in, p, y + 1, ring);
-            if (y >= 1 && y + 1 < h) {
-                stream_row(in, out, p, y, ring);
-            } else {
-                auto collided = [&](int i, int x, int yy) { return ring.row(i, yy)[x]; };
-                for (int x = 0; x < w; ++x)
-                    site_anywhere(in, out, p, x, y, collided);
-            }
-        }
+        if (uhd)
+            fused_band<k4K>(in, out, p, y0, y1);
+        else
+            fused_band<0>(in, out, p, y0, y1);
     });
 }
 
@@ -275,14 +282,12 @@ std::string anchor_self_check(const AnchorState& start, const AnchorParams& p, i
                         return false;
             return true;
         };
-        #pragma GCC unroll 9
-        for (int i = 0; i < kQ; ++i)
-            if (!same(plain.f[size_t(i)], fused.f[size_t(i)]))
-                return std::string(1, 'f') + char('0' + i) + " differs at bands of " + std::to_string(band);
+        if (!same(plain.f, fused.f))
+            return "the populations differ at bands of " + std::to_string(band);
         if (!same(plain.rho, fused.rho) || !same(plain.ux, fused.ux) || !same(plain.uy, fused.uy))
             return "rho or u differs at bands of " + std::to_string(band);
     }
     return {};
 }
 
-}  // namespace inkplay::bench
+} // namespace inkplay::bench

@@ -28,21 +28,26 @@ struct AnchorParams {
     float epsilon_s = 0.f, epsilon_b = 0.f, epsilon_relief = 0.f, speed_scale = 1.f;
 };
 
-/// A lattice and its fields; `kappa` and `relief` are the paper's (read only).
+/// A lattice and its fields; `kappa` and `relief` are the paper's (read only). The nine
+/// populations of lattice row y are rows 9 y .. 9 y + 8 of `f`: one base pointer a row
+/// reaches all nine at offsets known when the row stride is.
 struct AnchorState {
-    std::array<image::Plane, 9> f;
+    image::Plane f;
     image::Plane rho, ux, uy, kappa, relief;
     int width() const { return rho.width(); }
     int height() const { return rho.height(); }
+    float& population(int i, int x, int y) { return f.row(9 * y + i)[x]; }
+    float population(int i, int x, int y) const { return f.row(9 * y + i)[x]; }
 };
 
 /// One step from `in` to `out` (f, rho, ux, uy written; kappa and relief read from `in`).
 void plain_step(const AnchorState& in, AnchorState& out, const AnchorParams& p);
-/// The same step, fused, in bands of `band` rows over the threads TBB gives.
+/// The same step, fused, in bands of `band` rows over the threads TBB gives (compiled for
+/// a row stride of 3840 too: the bench's 4K canvas).
 void fused_step(const AnchorState& in, AnchorState& out, const AnchorParams& p, int band);
 
 /// Runs both versions `steps` steps from `start` at several band heights and compares
 /// every plane bit for bit; empty when they agree, else what differed first.
 std::string anchor_self_check(const AnchorState& start, const AnchorParams& p, int steps);
 
-}  // namespace inkplay::bench
+} // namespace inkplay::bench

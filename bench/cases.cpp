@@ -141,8 +141,10 @@ Result anchor_case(int w, int h, int threads, bool quick)
     auto state_of = [](const sim::Simulation& sim) {
         const sim::State& st = sim.state();
         AnchorState a;
-        for (int i = 0; i < sim::d2q9::q; ++i)
-            a.f[size_t(i)] = st.f[size_t(i)];
+        a.f = sim::Plane(st.width(), 9 * st.height());
+        for (int y = 0; y < st.height(); ++y)
+            for (int i = 0; i < sim::d2q9::q; ++i)
+                std::copy(st.f[size_t(i)].row(y), st.f[size_t(i)].row(y) + st.width(), a.f.row(9 * y + i));
         a.rho = st.rho, a.ux = st.ux, a.uy = st.uy, a.kappa = st.kappa, a.relief = st.relief;
         return a;
     };
@@ -173,7 +175,7 @@ Result anchor_case(int w, int h, int threads, bool quick)
     // Read: f, kappa, relief, the starting rho; written: f, rho, ux, uy.
     Result r = make("anchor", w, h, threads, t, (9 + 3 + 9 + 3) * 4.0);
     r.note = OIIO::Strutil::fmt::format("  (fused sweep, bands of {} rows, the same bits as its plain version; a first "
-                                        "anchor: runtime strides, no prefetch, no streaming stores)",
+                                        "anchor: no prefetch, no streaming stores)",
                                         band);
     return r;
 }
