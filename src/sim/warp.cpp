@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace inkplay::sim {
 
@@ -58,14 +59,16 @@ Sampler::Sampler(const Plane& dx, const Plane& dy, const MaskPlane& fresh)
     parallel_for_index(size_t(m_height), [&](size_t yi) {
         const std::int32_t* a = at.row(int(yi));
         const std::uint8_t* n = next.row(int(yi));
-        int first = m_height, last = -1;
-        for (int x = 0; x < m_width; ++x)
-            if (a[x] >= 0) {
-                const int row = a[x] / stride;
-                first = std::min(first, row);
-                last = std::max(last, row + ((n[x] >> 1) & 1));
-            }
-        source_rows[yi] = {first, last};
+        // (the least and the greatest offset read: their rows, and the one below the
+        // last; no division a site)
+        std::int32_t least = std::numeric_limits<std::int32_t>::max(), most = -1;
+        for (int x = 0; x < m_width; ++x) {
+            const bool reads = a[x] >= 0;
+            least = std::min(least, reads ? a[x] : least);
+            most = std::max(most, a[x]);
+        }
+        if (most >= 0)
+            source_rows[yi] = {int(least / stride), std::min(int(most / stride) + 1, m_height - 1)};
         auto pair_from = [&](int x) { return a[x] >= 0 && (n[x] & 3) == 3; };
         std::vector<Run>& out = rows[yi];
         int x = 0;

@@ -42,7 +42,7 @@ class Sampler {
     };
     std::vector<Run> runs;
     std::vector<std::uint32_t> row_runs; ///< row y's runs are runs[row_runs[y] .. row_runs[y + 1])
-    /// The source rows row y reads: [first, last] (first > last: none).
+    /// The source rows row y reads, or a few more: [first, last] (first > last: none).
     std::vector<std::pair<int, int>> source_rows;
 
     static constexpr size_t bytes_per_site = sizeof(std::int32_t) + 2 * sizeof(float) + sizeof(std::uint8_t);

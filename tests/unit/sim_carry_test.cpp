@@ -150,7 +150,7 @@ TEST_CASE("rows_whose_sources_hold_no_water_are_left_unwarped_with_the_bits_of_t
     st.evaporated.at(40, 66) = 0.002f;
     std::vector<std::pair<std::string, image::Plane>> before;
     for (int i = 0; i < sim::d2q9::q; ++i)
-        before.push_back({"f" + std::to_string(i), st.f[size_t(i)]});
+        before.push_back({std::string(1, 'f') + char('0' + i), st.f[size_t(i)]});
     before.push_back({"ux", st.ux});
     before.push_back({"evaporated", st.evaporated});
     before.push_back({"rho_prev", st.rho_prev});
