@@ -35,18 +35,18 @@ constexpr float kWeight[kQ] = {4.f / 9, 1.f / 9, 1.f / 9, 1.f / 9, 1.f / 9, 1.f 
     uy *= k;
 }
 
+/// ρ and the momentum, the lattice's zero terms left out (a product with 0 is not
+/// folded away by the compiler: 0 x NaN, the sign of 0).
 [[gnu::always_inline]] inline void moments(const float* f, float& rho, float& mx, float& my)
 {
-    rho = 0.f, mx = 0.f, my = 0.f;
-#pragma GCC unroll 9
-    for (int i = 0; i < kQ; ++i) {
-        rho += f[i];
-        mx += float(kEx[i]) * f[i];
-        my += float(kEy[i]) * f[i];
-    }
+    rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
+    mx = (f[2] + f[5] + f[6]) - (f[4] + f[7] + f[8]);
+    my = (f[3] + f[6] + f[7]) - (f[1] + f[5] + f[8]);
 }
 
 /// BGK with the ψ fade (eq. 12) and ω faded toward 1 as ψ falls; a dry site as it was.
+/// e_i . u from four sums, once each (N -uy, E ux, S uy, W -ux, NE ux - uy, SE ux + uy,
+/// SW uy - ux, NW -(ux + uy)).
 [[gnu::always_inline]] inline void collide(float* f, const AnchorParams& p)
 {
     float rho, mx, my;
@@ -59,11 +59,14 @@ constexpr float kWeight[kQ] = {4.f / 9, 1.f / 9, 1.f / 9, 1.f / 9, 1.f / 9, 1.f 
     const float low = std::min(p.omega, 1.f);
     const float omega = low + (p.omega - low) * psi;
     const float u2 = 1.5f * (ux * ux + uy * uy);
+    const float sum = ux + uy, difference = ux - uy;
+    const float eu[kQ] = {0.f, -uy, ux, uy, -ux, difference, sum, -difference, -sum};
+    const bool wet = rho > 0.f;
 #pragma GCC unroll 9
     for (int i = 0; i < kQ; ++i) {
-        const float eu = 3.f * (float(kEx[i]) * ux + float(kEy[i]) * uy);
-        const float eq = kWeight[i] * (rho + rho0_psi * (eu + 0.5f * eu * eu - u2));
-        f[i] = pick(rho > 0.f, (1.f - omega) * f[i] + omega * eq, f[i]);
+        const float e = 3.f * eu[i];
+        const float eq = kWeight[i] * (rho + rho0_psi * (e + 0.5f * e * e - u2));
+        f[i] = pick(wet, (1.f - omega) * f[i] + omega * eq, f[i]);
     }
 }
 

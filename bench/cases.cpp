@@ -392,7 +392,8 @@ std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
         bool palette;
         std::vector<double> times, ratios;
     };
-    std::vector<Case> cases = {{3, false, {}, {}}, {3, false, {}, {}}, {1, true, {}, {}}, {3, true, {}, {}}, {6, true, {}, {}}};
+    std::vector<Case> cases = {
+        {3, false, {}, {}}, {3, false, {}, {}}, {1, true, {}, {}}, {3, true, {}, {}}, {6, true, {}, {}}};
     std::vector<sim::Simulation> sims;
     for (const Case& c : cases) {
         sim::InkParams p = bench_params();
@@ -423,7 +424,8 @@ std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
         if (i == 1)
             continue;  // (the control: its ratios are the first case's note)
         const Case& c = cases[i];
-        Result r = make("pigments", w, h, threads, median(c.times), sim::bytes_per_site_step(sim::Channels{c.n}, !g_reference));
+        Result r = make("pigments", w, h, threads, median(c.times),
+                        sim::bytes_per_site_step(sim::Channels{c.n}, !g_reference));
         const auto q = quartiles(c.ratios), noise = quartiles(cases[1].ratios);
         const size_t held = c.palette ? sim::Simulation::bytes_per_site(sims[i].params(), sim::Channels{c.n})
                                       : sim::Simulation::bytes_per_site(sim::Channels{c.n});
@@ -523,8 +525,16 @@ std::vector<Result> run_cases(int threads, const Options& options, const std::st
         lbm.note += OIIO::Strutil::fmt::format("  ({:.2f} of the anchor)", lbm.mlups / anchor.mlups);
         results.push_back(lbm);
         results.push_back(anchor);
-        if (!quick)
-            results.push_back(in_cache(lbm_case(256, 256, threads, quick)));
+        if (!quick) {
+            Result cached = in_cache(lbm_case(256, 256, threads, quick));
+            const Result cached_anchor = anchor_case(256, 256, threads, quick);
+            cached.note +=
+                OIIO::Strutil::fmt::format("  ({:.2f} of the anchor in cache)", cached.mlups / cached_anchor.mlups);
+            results.push_back(cached);
+            Result anchor_in_cache = cached_anchor;
+            anchor_in_cache.note = "  (in cache)";
+            results.push_back(anchor_in_cache);
+        }
     }
     if (wanted("paper"))
         for (const Result& r : paper_cases(sw, sh, threads, quick))
