@@ -116,6 +116,10 @@ void carry_state(State& st, const Carry& carry, const CarryRules& rules)
     for (std::vector<Plane>* layer : {&st.px, &st.under})
         for (Plane& p : *layer)
             jobs.push_back({&p, {&p, nullptr}});
+    // A palette's marks of dried washes go with them (a site that reads any part of a
+    // dried one is marked: water coming back there folds its wash under).
+    if (!st.under.empty())
+        jobs.push_back({&st.dried, {&st.dried, nullptr}});
     warp_in_place(std::move(jobs), s, scratch, reads_water); // (six at a time now: the water planes are free)
     carry_paper(st, carry, rules, s, scratch[0]);
 }

@@ -2,6 +2,8 @@
 // along a motion field, and temporal follow's deposit.
 
 #include "sim/carry.h"
+#include "sim/palette_fit.h"
+#include "sim/pigments.h"
 #include "sim/warp.h"
 #include "sim_helpers.h"
 
@@ -172,6 +174,39 @@ TEST_CASE("rows_whose_sources_hold_no_water_are_left_unwarped_with_the_bits_of_t
         CHECK_MESSAGE(same_bits(carried(name), expected), name);
     }
     CHECK(st.f[1].at(21, 5) != 0.f);  // (the stray distributions went along)
+}
+
+TEST_CASE("a_palettes_dried_washes_and_their_marks_go_with_the_ink")
+{
+    // A palette's wash dried (its marks set), carried by a whole number of sites: the
+    // layer under and the marks land where the ink did, not where the screen had them.
+    sim::InkParams p = default_params();
+    p.epsilon_s = 0.02f;  // (dries within the scene)
+    auto palette = std::make_shared<sim::Palette>();
+    palette->pigments.push_back(*sim::find_pigment("french-ultramarine"));
+    palette->pigments.push_back(*sim::find_pigment("burnt-umber"));
+    p.palette = palette;
+    const sim::Channels channels{2};
+    sim::Simulation sim(48, 40, p, channels);
+    textured_paper(sim);
+    sim.deposit(disc_stamp_with(channels, 48, 40, 20, 20, 6, 1.f));
+    for (int i = 0; i < 150; ++i)
+        sim.step();
+    sim.mutable_state().carry_along();
+    const sim::State before = sim.state();
+    double marks = 0;
+    for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 48; ++x)
+            marks += before.dried.at(x, y);
+    REQUIRE(marks > 20);  // (the wash has dried: the test means something)
+    sim::carry_state(sim.mutable_state(), translation(48, 40, 5.f, 2.f), {});
+    const sim::State& after = sim.state();
+    for (int y = 2; y < 40; ++y)
+        for (int x = 5; x < 48; ++x) {
+            REQUIRE(after.dried.at(x, y) == before.dried.at(x - 5, y - 2));
+            REQUIRE(after.px[0].at(x, y) == before.px[0].at(x - 5, y - 2));
+            REQUIRE(after.under[1].at(x, y) == before.under[1].at(x - 5, y - 2));
+        }
 }
 
 TEST_CASE("a_fractional_translation_conserves_water_and_every_pigment")

@@ -68,20 +68,6 @@ void check_scene(const sim::InkParams& params, int w, int h, int steps, const Sc
     CHECK(wet_steps >= steps / 2);  // the scene had water to compare
 }
 
-/// disc_stamp's disc for another number of pigments: each pigment at the ink's
-/// concentration, then glue and alpha.
-sim::Stamp disc_stamp_with(sim::Channels channels, int w, int h, float cx, float cy, float radius, float water)
-{
-    const sim::Stamp disc = disc_stamp(w, h, cx, cy, radius, water);
-    sim::Stamp s(w, h, channels);
-    s.water = disc.water;
-    for (int c = 0; c < channels.pigments; ++c)
-        s.conc[c] = disc.conc[0];
-    s.conc[channels.glue()] = disc.conc[3];
-    s.conc[channels.alpha()] = disc.conc[4];
-    return s;
-}
-
 }  // namespace
 
 TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")

@@ -33,6 +33,20 @@ inline sim::Stamp disc_stamp(int w, int h, float cx, float cy, float radius, flo
     return s;
 }
 
+/// disc_stamp's disc for another number of pigments: each pigment at the ink's
+/// concentration, then glue and alpha.
+inline sim::Stamp disc_stamp_with(sim::Channels channels, int w, int h, float cx, float cy, float radius, float water)
+{
+    const sim::Stamp disc = disc_stamp(w, h, cx, cy, radius, water);
+    sim::Stamp s(w, h, channels);
+    s.water = disc.water;
+    for (int c = 0; c < channels.pigments; ++c)
+        s.conc[c] = disc.conc[0];
+    s.conc[channels.glue()] = disc.conc[3];
+    s.conc[channels.alpha()] = disc.conc[4];
+    return s;
+}
+
 /// Uniform paper: every site alike, so nothing breaks the symmetry of a disc.
 inline void uniform_paper(sim::Simulation& sim, float grain = 0.5f)
 {
