@@ -205,10 +205,9 @@ INKPLAY_VECTOR_CLONES void stream_row(const AnchorState& in, AnchorState& out, c
 template <size_t S> void fused_band(const AnchorState& in, AnchorState& out, const AnchorParams& p, int y0, int y1)
 {
     const int w = in.width(), h = in.height();
-    thread_local std::vector<Ring> rings; // (one ring a thread, kept between steps)
-    if (rings.empty() || rings[0].stride != in.f.stride())
-        rings.assign(1, Ring(in.f.stride()));
-    Ring& ring = rings[0];
+    thread_local Ring ring(0); // (one ring a thread, kept between steps)
+    if (ring.stride != in.f.stride())
+        ring = Ring(in.f.stride());
     // The band collides the rows it streams from itself, the one above and the one below
     // its own included (its neighbours collide them too: the same values).
     for (int y = std::max(0, y0 - 1); y <= std::min(h - 1, y0); ++y)

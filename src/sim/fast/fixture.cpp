@@ -92,10 +92,6 @@ template <bool Folds, int N>
     }
 }
 
-/// Sites of a row a palette's fixture takes through both its loops at a time: the
-/// twenty-odd planes they touch, 256 sites each, fit in L1.
-constexpr int kExchangeChunk = 256;
-
 /// fixture_row for the default ink's constituents: one loop, each site's rate and
 /// settled amount in registers; Directed: the rates from their planes (art direction);
 /// Exchange: a palette's three pigments then settle and lift (pigment_exchange.h).
@@ -128,37 +124,30 @@ template <bool Directed, bool Exchange>
         out[c] = flow_out[c];
         px[c] = st.px[c].row(y);
     }
-    // With a palette the row goes in chunks, each through both loops while its planes
-    // are in L1 (the second loop, a row behind, waited on L2: as long as the first).
-    const int chunk = Exchange ? kExchangeChunk : x1 - x0;
-    for (int c0 = x0; c0 < x1; c0 += chunk) {
-        const int c1 = std::min(c0 + chunk, x1);
 #pragma GCC ivdep
-        for (int x = c0; x < c1; ++x) {
-            int active;
-            const float rate = Directed ? site_rate(rho[x], rho_prev[x], in[glue][x], evaporated[x], mu_row[x],
-                                                    xi_row[x], eta_row[x], active)
-                                        : site_rate(rho[x], rho_prev[x], in[glue][x], evaporated[x], mu, xi, eta,
-                                                    active);
-            const bool on = active != 0;
-            const float water = rho[x] + evaporated[x];
-            const float keep = suspended_share(rate, water, rho[x]);
-            float fixed = 0.f;
-            each_constituent<NC>([&](auto c) __attribute__((always_inline)) {
-                const float moved = settle(rate, water, keep, on, in[c][x], out[c][x], px[c][x]);
-                fixed = select(c != alpha, fixed + moved, fixed);  // h counts matter (pigment, glue), not coverage
-            });
-            settled(on, fixed, rho[x], h[x], trim[x]);
-        }
-        if constexpr (Exchange) {
-            // Then the palette's pigments, site by site (a loop of its own: in the one
-            // above GCC falls back to scalar code); where no dried wash is wetted again
-            // (most chunks of most steps) the loop leaves the layers under alone.
-            if (any_folds(rho, dried, c0, c1))
-                exchange_sites<true, pigments>(rho, rho_prev, relief, rates, out, px, under, h, dried, c0, c1);
-            else
-                exchange_sites<false, pigments>(rho, rho_prev, relief, rates, out, px, under, h, dried, c0, c1);
-        }
+    for (int x = x0; x < x1; ++x) {
+        int active;
+        const float rate = Directed ? site_rate(rho[x], rho_prev[x], in[glue][x], evaporated[x], mu_row[x],
+                                                xi_row[x], eta_row[x], active)
+                                    : site_rate(rho[x], rho_prev[x], in[glue][x], evaporated[x], mu, xi, eta, active);
+        const bool on = active != 0;
+        const float water = rho[x] + evaporated[x];
+        const float keep = suspended_share(rate, water, rho[x]);
+        float fixed = 0.f;
+        each_constituent<NC>([&](auto c) __attribute__((always_inline)) {
+            const float moved = settle(rate, water, keep, on, in[c][x], out[c][x], px[c][x]);
+            fixed = select(c != alpha, fixed + moved, fixed);  // h counts matter (pigment, glue), not coverage
+        });
+        settled(on, fixed, rho[x], h[x], trim[x]);
+    }
+    if constexpr (Exchange) {
+        // Then the palette's pigments, site by site (a loop of its own: in the one above
+        // GCC falls back to scalar code); a row where no dried wash is wetted again (most
+        // rows of most steps) takes the loop that leaves the layers under alone.
+        if (any_folds(rho, dried, x0, x1))
+            exchange_sites<true, pigments>(rho, rho_prev, relief, rates, out, px, under, h, dried, x0, x1);
+        else
+            exchange_sites<false, pigments>(rho, rho_prev, relief, rates, out, px, under, h, dried, x0, x1);
     }
 }
 
