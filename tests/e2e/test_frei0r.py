@@ -72,6 +72,29 @@ def test_ffmpeg_runs_the_filter_on_a_clip(tmp):
     assert np.all(one[-1][:, 40:, :3] == 1)  # bare white paper (MLT zeroes transparent colour)
 
 
+def melt_to_pngs(args, folder, prefix):
+    """Run melt with its avformat consumer writing `prefix`.%04d.png, and read the frames.
+
+    Debian 12's melt (7.12) has a start-up race under load: now and then it exits 0 having
+    written no frame, or writes none and never exits. Reproduced with melt's own `composite`
+    transition in place of ours (80 runs on two busy cores: one hang, one empty exit), so
+    the test retries such a run (a frame missing, or no exit within 60 s; a real run here
+    takes ~1 s) up to four times; any other failure fails at once."""
+    pattern = str(folder / (prefix + ".%04d.png"))
+    args = list(args) + ["-consumer", "avformat:" + pattern, "vcodec=png", "pix_fmt=rgba", "real_time=0",
+                         "terminate_on_pause=1"]
+    for attempt in range(4):
+        try:
+            p = subprocess.run(args, env=host_env(), capture_output=True, text=True, timeout=60,
+                               stdin=subprocess.DEVNULL)
+        except subprocess.TimeoutExpired:
+            continue
+        assert p.returncode == 0, p.stderr
+        if all(os.path.exists(pattern % (i + 1)) for i in range(FRAMES)):
+            return frames(folder, prefix)
+    raise AssertionError("melt wrote no complete clip in four attempts: " + " ".join(args))
+
+
 def run_melt(folder, prefix, pattern, extra=()):
     assert shutil.which("melt"), "melt is installed by scripts/install-deps.sh"
     movie = str(folder / "clip.mov")  # MLT reads stills through Qt, which wants X: a movie with alpha instead
@@ -82,11 +105,7 @@ def run_melt(folder, prefix, pattern, extra=()):
     # MLT names frei0r parameters by their names.
     args = ["melt", "-quiet", movie, "-filter", "frei0r.inkplay"]
     args += ["%s=%g" % kv for kv in PARAMS.items()] + list(extra)
-    args += ["-consumer", "avformat:" + str(folder / (prefix + ".%04d.png")), "vcodec=png", "pix_fmt=rgba",
-             "real_time=0", "terminate_on_pause=1"]
-    p = subprocess.run(args, env=host_env(), capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
-    assert p.returncode == 0, p.stderr
-    return frames(folder, prefix)
+    return melt_to_pngs(args, folder, prefix)
 
 
 def test_melt_runs_the_filter_on_a_clip(tmp):
@@ -280,12 +299,8 @@ def test_melt_runs_the_map_transition_with_a_second_track(tmp):
         cfg = tmp / "map.txt"
         cfg.write_text("stepsPerFrame, 6\nmap waterAmount, second.R, 0.3, 4\n")
         args = ["melt", "-quiet", movie, "-track", "colour:" + colour, "out=%d" % (FRAMES - 1),
-                "-transition", "frei0r.inkplay_map", "a_track=0", "b_track=1", "config=" + str(cfg),
-                "-consumer", "avformat:" + str(tmp / (name + ".%04d.png")), "vcodec=png", "pix_fmt=rgba",
-                "real_time=0", "terminate_on_pause=1"]
-        p = subprocess.run(args, env=host_env(), capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
-        assert p.returncode == 0, p.stderr
-        results[name] = frames(tmp, name)[-1]
+                "-transition", "frei0r.inkplay_map", "a_track=0", "b_track=1", "config=" + str(cfg)]
+        results[name] = melt_to_pngs(args, tmp, name)[-1]
     # The second track's red reached the model: more water, the ink spreads further.
     wet, dry = ((results[k][..., 3] > 0.05).sum() for k in ("wet", "dry"))
     assert dry > 20 and wet > 1.2 * dry, (wet, dry)
