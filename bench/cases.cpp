@@ -391,6 +391,8 @@ std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
         int n;
         bool palette;
         std::vector<double> times, ratios;
+        /// A palette's shot that accumulates carries no alpha pigment (sim/channels.h).
+        sim::Channels channels() const { return {n, !palette}; }
     };
     std::vector<Case> cases = {
         {3, false, {}, {}}, {3, false, {}, {}}, {1, true, {}, {}}, {3, true, {}, {}}, {6, true, {}, {}}};
@@ -404,7 +406,7 @@ std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
             p.palette = palette;
             p.pigment_rate = 0.5f;
         }
-        sims.push_back(wet_simulation(w, h, [](int, int) { return true; }, p, sim::Channels{c.n}));
+        sims.push_back(wet_simulation(w, h, [](int, int) { return true; }, p, c.channels()));
     }
     for (int round = 0; round < (quick ? 2 : 24); ++round) {
         for (size_t i = 0; i < cases.size(); ++i) {
@@ -425,10 +427,10 @@ std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
             continue;  // (the control: its ratios are the first case's note)
         const Case& c = cases[i];
         Result r = make("pigments", w, h, threads, median(c.times),
-                        sim::bytes_per_site_step(sim::Channels{c.n}, !g_reference));
+                        sim::bytes_per_site_step(c.channels(), !g_reference));
         const auto q = quartiles(c.ratios), noise = quartiles(cases[1].ratios);
-        const size_t held = c.palette ? sim::Simulation::bytes_per_site(sims[i].params(), sim::Channels{c.n})
-                                      : sim::Simulation::bytes_per_site(sim::Channels{c.n});
+        const size_t held = c.palette ? sim::Simulation::bytes_per_site(sims[i].params(), c.channels())
+                                      : sim::Simulation::bytes_per_site(c.channels());
         r.note = c.palette ? OIIO::Strutil::fmt::format("  (N = {} of a palette: {:.2f} of C, M, Y's step, quartiles "
                                                          "{:.2f}-{:.2f}; {} B/site held)",
                                                          c.n, q[1], q[0], q[2], held)

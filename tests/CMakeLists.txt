@@ -17,7 +17,7 @@ add_executable(inkplay-unit
   unit/main.cpp
   unit/thumbnail_test.cpp unit/config_test.cpp unit/color_test.cpp unit/sequence_test.cpp unit/frame_io_test.cpp
   unit/half_pixels_test.cpp unit/cpu_affinity_test.cpp unit/motion_vectors_test.cpp unit/art_direction_test.cpp
-  unit/object_papers_test.cpp)
+  unit/object_papers_test.cpp unit/checkpoint_layout_test.cpp)
 foreach(unit inkplay-sim-unit inkplay-unit)
   target_link_libraries(${unit} PRIVATE inkplay_app doctest::doctest)
   target_compile_definitions(${unit} PRIVATE INKPLAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

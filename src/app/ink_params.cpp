@@ -143,8 +143,10 @@ sim::StampRules stamp_rules(const config::ParamSet& ps)
 sim::Channels channels(const config::ParamSet& ps)
 {
     sim::Channels ch;
-    if (const auto p = palette(ps))
+    if (const auto p = palette(ps)) {
         ch.pigments = int(p->pigments.size());
+        ch.alpha_pigment = ps.text("temporal") == "follow";  // (only follow's refresh reads it: channels.h)
+    }
     return ch;
 }
 

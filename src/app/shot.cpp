@@ -62,6 +62,11 @@ sim::State checked(io::LoadedCheckpoint& checkpoint, const config::ParamSet& par
     check_resumable(checkpoint.info, checkpoint.path, state_parameters(params),
                     input_id.empty() ? checkpoint.info.input : input_id);
     const sim::State& st = checkpoint.state;
+    if (!(st.channels == channels(params)))
+        throw Error(ErrorKind::config, checkpoint.path + " holds the pigments in another layout than this shot "
+                                                         "carries (a palette's shot written by an earlier InkPlay, "
+                                                         "which carried the alpha pigment): run it again without "
+                                                         "--resume");
     if (width > 0 && (st.width() != width || st.height() != height))
         throw Error(ErrorKind::config, format("{} is {}x{}, the input {}x{}", checkpoint.path, st.width(), st.height(),
                                               width, height));

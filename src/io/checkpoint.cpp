@@ -106,6 +106,7 @@ void write_checkpoint(const std::string& path, const sim::State& st, const Check
                         {"inkplay:last_written", info.last_written ? std::to_string(*info.last_written) : ""},
                         {"inkplay:steps_done", std::to_string(info.steps_done)},
                         {"inkplay:pigments", std::to_string(st.channels.pigments)},
+                        {"inkplay:alpha_pigment", st.channels.alpha_pigment ? "1" : "0"},
                         {"inkplay:periodic", st.periodic ? "1" : "0"},
                         {"inkplay:carried", st.carried ? world_text(st.carried->world) : ""},
                         {"inkplay:params", info.params},
@@ -150,6 +151,7 @@ std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path)
     channels.pigments = spec.get_int_attribute("inkplay:pigments", 3);
     if (channels.pigments < 1 || channels.pigments > 64)
         invalid(path, "its pigment count is out of range");
+    channels.alpha_pigment = spec.get_string_attribute("inkplay:alpha_pigment", "1") != "0";  // (before: always)
     if (spec.tile_width > 0 || spec.deep)
         invalid(path, "not a scanline checkpoint");
     sim::State st(spec.width, spec.height, channels);

@@ -1,5 +1,6 @@
 #include "sim/carry.h"
 
+#include "common/error.h"
 #include "sim/carried_paper.h"
 #include "sim/warp.h"
 
@@ -129,6 +130,8 @@ void follow_deposit(State& st, Stamp& stamp, const Plane& alpha, float refresh_r
     Carried& carried = *st.carried;
     const Channels ch = st.channels;
     const int a_ch = ch.alpha();
+    if (a_ch < 0)
+        throw Error(ErrorKind::internal, "follow's refresh reads the alpha pigment, which this state does not carry");
     parallel_for_index(size_t(st.height()), [&](size_t yi) {
         const int y = int(yi);
         const float* a = alpha.row(y);

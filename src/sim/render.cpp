@@ -101,6 +101,8 @@ Rendered render(const State& st, const InkParams& params)
         });
         return out;
     }
+    if (!ch.alpha_pigment)
+        throw Error(ErrorKind::internal, "the thesis' render reads the alpha pigment, which this state does not carry");
     const std::vector<float> zeros(size_t(width), 0.f);
     parallel_for_index(size_t(height), [&](size_t row) {
         const int y = int(row);

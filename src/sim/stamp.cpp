@@ -139,7 +139,8 @@ Stamp build_stamp(const FramePixels& frame, const StampRules& rules, Channels ch
         } else {
             std::fill(glue, glue + w, rules.glue_amount);
         }
-        std::copy(per_water, per_water + w, stamp.conc[ch.alpha()].row(y));
+        if (ch.alpha_pigment)
+            std::copy(per_water, per_water + w, stamp.conc[ch.alpha()].row(y));
     });
     stamp.velocity = frame.velocity;
     if (rules.dry_brush_water > 0.f)

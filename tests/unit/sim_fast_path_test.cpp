@@ -193,18 +193,22 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
                 false, channels);
         }
     }
-    SUBCASE("a palette's pigments settling and lifting: three (the fused loops), two and six, then clear water")
+    SUBCASE("a palette's pigments settling and lifting: three (the fused loops, with and without the alpha "
+            "pigment), two and six, then clear water")
     {
         const char* library[] = {"french-ultramarine", "burnt-umber", "hansa-yellow",
                                  "quinacridone-rose", "cerulean-blue", "phthalo-green"};
-        for (auto [n, r, d] : {std::tuple{3, 0.5f, false}, {3, 60.f, true}, {2, 0.5f, false}, {6, 60.f, false}}) {
+        // (a palette's shot that accumulates carries no alpha pigment; one that follows does)
+        for (auto [n, r, d, a] : {std::tuple{3, 0.5f, false, false}, {3, 60.f, true, false}, {3, 0.5f, false, true},
+                                  {3, 60.f, true, true}, {2, 0.5f, false, false}, {6, 60.f, false, false}}) {
             const int pigments = n;  // (copies: clang's lambdas may not capture a structured binding)
             const float rate = r;
             const bool directed = d;
             CAPTURE(pigments);
             CAPTURE(rate);
             CAPTURE(directed);
-            const sim::Channels channels{pigments};
+            CAPTURE(a);
+            const sim::Channels channels{pigments, a};
             sim::InkParams p = defaults;
             auto palette = std::make_shared<sim::Palette>();
             for (int i = 0; i < pigments; ++i)
@@ -239,7 +243,7 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
     }
     SUBCASE("a palette's wash dried, then another over it: the dried one becomes the layer under (glazing)")
     {
-        const sim::Channels channels{3};
+        const sim::Channels channels{3, false};
         sim::InkParams p = defaults;
         p.epsilon_s = 0.02f;  // (dries within the scene)
         auto palette = std::make_shared<sim::Palette>();

@@ -43,7 +43,8 @@ inline sim::Stamp disc_stamp_with(sim::Channels channels, int w, int h, float cx
     for (int c = 0; c < channels.pigments; ++c)
         s.conc[c] = disc.conc[0];
     s.conc[channels.glue()] = disc.conc[3];
-    s.conc[channels.alpha()] = disc.conc[4];
+    if (channels.alpha_pigment)
+        s.conc[channels.alpha()] = disc.conc[4];
     return s;
 }
 

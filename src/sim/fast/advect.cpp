@@ -488,13 +488,15 @@ void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, 
                     continue;
                 }
                 old.at(st, y, b0, n);
-                if (nc == kDefaultConstituents) {
+                if (nc == kDefaultConstituents || nc == kPaletteConstituents) {
                     for (int c = 0; c < nc; ++c)
                         out[c] = result(y, c);
-                    if (p.hindrance_rows)
-                        advect_block<kDefaultConstituents, true>(st, p, y, b0, n, old, out.data(), t);
+                    if (nc == kDefaultConstituents)
+                        p.hindrance_rows ? advect_block<kDefaultConstituents, true>(st, p, y, b0, n, old, out.data(), t)
+                                         : advect_block<kDefaultConstituents, false>(st, p, y, b0, n, old, out.data(), t);
                     else
-                        advect_block<kDefaultConstituents, false>(st, p, y, b0, n, old, out.data(), t);
+                        p.hindrance_rows ? advect_block<kPaletteConstituents, true>(st, p, y, b0, n, old, out.data(), t)
+                                         : advect_block<kPaletteConstituents, false>(st, p, y, b0, n, old, out.data(), t);
                 } else {
                     const float* rho_rows[3] = {old.row(-1, nc), old.row(0, nc), old.row(1, nc)};
                     if (p.hindrance_rows)

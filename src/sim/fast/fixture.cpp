@@ -76,7 +76,6 @@ template <bool Folds, int N>
 {
 #pragma GCC ivdep
     for (int x = x0; x < x1; ++x) {
-        const bool on = (rho_prev[x] > 0.f) | (rho[x] > 0.f);
         const bool fold = Folds && ((rho[x] > 0.f) & (dried[x] != 0.f));
         // (the site's values in locals: through the pointers GCC would reload them after
         // each pigment's stores, which it cannot prove do not alias them)
@@ -88,20 +87,32 @@ template <bool Folds, int N>
             exchange_pigment(site, rates[c], flow[c][x], px[c][x], below, settled);
         });
         h[x] = settled;
-        dried[x] = dried_after(on, rho[x], dried[x]);
     }
+    // The dried marks after the step: most rows of most steps change none (all wet, or
+    // long dry), and a row left as it is is not written back.
+    int changes = 0;
+    for (int x = x0; x < x1; ++x) {
+        const bool on = (rho_prev[x] > 0.f) | (rho[x] > 0.f);
+        changes |= int(dried_after(on, rho[x], dried[x]) != dried[x]);
+    }
+    if (changes)
+        for (int x = x0; x < x1; ++x) {
+            const bool on = (rho_prev[x] > 0.f) | (rho[x] > 0.f);
+            dried[x] = dried_after(on, rho[x], dried[x]);
+        }
 }
 
-/// fixture_row for the default ink's constituents: one loop, each site's rate and
-/// settled amount in registers; Directed: the rates from their planes (art direction);
-/// Exchange: a palette's three pigments then settle and lift (pigment_exchange.h).
-template <bool Directed, bool Exchange>
+/// fixture_row for three pigments' constituents (`Ch`: the default ink's, or a palette's
+/// of three without the alpha pigment): one loop, each site's rate and settled amount in
+/// registers; Directed: the rates from their planes (art direction); Exchange: a
+/// palette's three pigments then settle and lift (pigment_exchange.h).
+template <Channels Ch, bool Directed, bool Exchange>
 [[gnu::always_inline]] inline void fixture_sites(State& st, const InkParams& p, int y, int x0, int x1,
                                                  const float* const* flow_in, float* const* flow_out,
                                                  const ExchangeRates* rates)
 {
-    constexpr int NC = kDefaultConstituents, glue = Channels{}.glue(), alpha = Channels{}.alpha();
-    constexpr int pigments = Channels{}.pigments;
+    constexpr int NC = Ch.count(), glue = Ch.glue(), alpha = Ch.alpha();
+    constexpr int pigments = Ch.pigments;
     const float* relief = st.relief.row(y);
     float* under[pigments];
     for (int c = 0; c < pigments; ++c)
@@ -174,18 +185,21 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
     const bool directed = p.mu_at || p.xi_at || p.eta_at;
     ExchangeRates rates[Palette::kMaxPigments];
     const int exchanged = exchange_rates(p, rates);
-    if (nc == kDefaultConstituents && directed && p.mu_at && p.xi_at && p.eta_at) {
-        if (exchanged)
-            fixture_sites<true, true>(st, p, y, x0, x1, flow_in, flow_out, rates);
+    const bool all_directed = directed && p.mu_at && p.xi_at && p.eta_at;
+    if (st.channels == kDefaultChannels && (all_directed || !directed)) {
+        if (all_directed)
+            exchanged ? fixture_sites<kDefaultChannels, true, true>(st, p, y, x0, x1, flow_in, flow_out, rates)
+                      : fixture_sites<kDefaultChannels, true, false>(st, p, y, x0, x1, flow_in, flow_out, rates);
         else
-            fixture_sites<true, false>(st, p, y, x0, x1, flow_in, flow_out, rates);
+            exchanged ? fixture_sites<kDefaultChannels, false, true>(st, p, y, x0, x1, flow_in, flow_out, rates)
+                      : fixture_sites<kDefaultChannels, false, false>(st, p, y, x0, x1, flow_in, flow_out, rates);
         return;
     }
-    if (nc == kDefaultConstituents && !directed) {
-        if (exchanged)
-            fixture_sites<false, true>(st, p, y, x0, x1, flow_in, flow_out, rates);
+    if (st.channels == kPaletteOfThree && exchanged && (all_directed || !directed)) {
+        if (all_directed)
+            fixture_sites<kPaletteOfThree, true, true>(st, p, y, x0, x1, flow_in, flow_out, rates);
         else
-            fixture_sites<false, false>(st, p, y, x0, x1, flow_in, flow_out, rates);
+            fixture_sites<kPaletteOfThree, false, true>(st, p, y, x0, x1, flow_in, flow_out, rates);
         return;
     }
     // (other constituent counts, or some of the rates directed: the rates per site

@@ -37,10 +37,13 @@ namespace inkplay::sim::fast {
     uy *= k;
 }
 
-/// The constituents of the default ink (three pigments, glue, alpha): the count the
-/// fused advection and fixture loops are compiled for; other counts take their block
-/// kernels.
-inline constexpr int kDefaultConstituents = Channels{}.count();
+/// The constituents the fused advection and fixture loops are compiled for: the default
+/// ink's (three pigments, glue, alpha), and a palette's of three that accumulates (three
+/// pigments and glue: channels.h); other layouts take their block kernels.
+inline constexpr Channels kDefaultChannels{};
+inline constexpr Channels kPaletteOfThree{3, false};
+inline constexpr int kDefaultConstituents = kDefaultChannels.count();
+inline constexpr int kPaletteConstituents = kPaletteOfThree.count();
 
 /// f(k) for k = 0 .. N-1, each k a compile-time constant (std::integral_constant):
 /// an unrolled loop that the vectoriser sees as straight-line code (a loop inside
