@@ -47,11 +47,13 @@ pigments() {
   # Granulation: the wash dried in ultramarine without its granularity (left) and as
   # Curtis has it (0.91, right), on cold-press.
   local own=$g/pigments.txt
-  last smooth $own $g/wet_01.tif --set simStepExit=1 --set stepsPerFrame=3000 --set paper=cold-press --set pigments=smooth-ultramarine
+  # (epsilonRelief 0 for both: a palette without granulation keeps the relief's
+  # uneven drying, which would show the paper too.)
+  last smooth $own $g/wet_01.tif --set simStepExit=1 --set stepsPerFrame=3000 --set paper=cold-press --set pigments=smooth-ultramarine --set epsilonRelief=0
   last granular $own $g/wet_01.tif --set simStepExit=1 --set stepsPerFrame=3000 --set paper=cold-press --set pigments=french-ultramarine
   scripts/preview.sh docs/images/granulation.png "$work/smooth.exr" "$work/granular.exr"
   # A backrun: clear water with much water dropped into the wash 500 steps later, dried
-  # (left the thesis ink, right ultramarine).
+  # (left the default dyes, right ultramarine).
   last bloom $g/bloom_01.exr --set stepsPerFrame=500 --set simStepExit=10
   last bloom-blue $g/bloom_01.exr --set stepsPerFrame=500 --set simStepExit=10 --set pigments=french-ultramarine
   scripts/preview.sh docs/images/backrun.png "$work/bloom.exr" "$work/bloom-blue.exr"

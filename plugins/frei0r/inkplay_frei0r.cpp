@@ -292,7 +292,8 @@ void f0r_get_param_info(f0r_param_info_t* info, int index)
         info->name = "pigments";
         info->type = F0R_PARAM_STRING;
         info->explanation = "a palette the colours are split into, rendered by Kubelka-Munk, e.g. \"french-ultramarine, "
-                            "burnt-umber\" (inkplay -c lists the library); empty: the thesis' ink";
+                            "burnt-umber\" (inkplay -c lists the library); none: the thesis' ink; empty: the "
+                            "config's (by default three dyes)";
         return;
     }
     const int i = index - 1;

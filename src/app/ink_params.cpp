@@ -42,6 +42,14 @@ sim::InkParams ink_params(const config::ParamSet& ps)
     p.trim_scale = r("trimScale");
     p.trim_bias = r("trimBias");
     p.palette = palette(ps);
+    // Granulating pigments show the paper's height by settling in its valleys
+    // (docs/pigments.md); the relief's uneven drying, which draws ink to the peaks,
+    // would undo it: off for a palette with such a pigment unless set (the default
+    // dyes keep it, and with it the thesis ink's look).
+    if (p.palette && ps.origin("epsilonRelief") == "default")
+        for (const sim::Pigment& pigment : p.palette->pigments)
+            if (pigment.granularity > 0.f)
+                p.epsilon_relief = 0.f;
     p.pigment_rate = r("pigmentRate");
     p.lift_share = r("liftShare");
     return p;
@@ -72,8 +80,8 @@ std::vector<sim::Pigment> own_pigments(const config::ParamSet& ps)
 std::shared_ptr<const sim::Palette> palette(const config::ParamSet& ps)
 {
     const std::string names = ps.text("pigments");
-    if (OIIO::Strutil::strip(names).empty())
-        return nullptr;
+    if (OIIO::Strutil::strip(names).empty() || OIIO::Strutil::iequals(OIIO::Strutil::strip(names), "none"))
+        return nullptr;  // the thesis' ink
     auto palette = std::make_shared<sim::Palette>();
     const std::vector<sim::Pigment> own = own_pigments(ps);
     const std::string where = ps.origin("pigments") + ": pigments: ";

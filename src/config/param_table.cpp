@@ -34,9 +34,10 @@ ParamDef boolean(std::string name, std::string def, std::string group, std::stri
 {
     return {std::move(name), ParamType::boolean, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}, {}, false, {}};
 }
-ParamDef text(std::string name, std::string def, std::string group, std::string desc)
+ParamDef text(std::string name, std::string def, std::string group, std::string desc, std::string why = {})
 {
-    return {std::move(name), ParamType::text, 1, std::move(def), {}, {}, std::move(group), std::move(desc), {}, {}, false, {}};
+    return {std::move(name), ParamType::text, 1, std::move(def), {}, {}, std::move(group), std::move(desc),
+            std::move(why), {}, false, {}};
 }
 ParamDef choice(std::string name, std::string def, std::vector<std::string> choices, std::string group,
                 std::string desc, std::vector<std::string> leveled = {})
@@ -158,7 +159,8 @@ std::vector<ParamDef> make_table()
              "0.02 gives the rim of real ink (edge darkening ~1.3, docs/look.md): the water that replaces what "
              "evaporates there brings its pigment"),
         real("epsilonRelief", "0.5", closed(0, 1), flow,
-             "how much the paper's relief varies the surface evaporation: epsilonS x (1 + epsilonRelief (2 relief - 1))",
+             "how much the paper's relief varies the surface evaporation: epsilonS x (1 + epsilonRelief (2 relief - "
+             "1)); unless set, 0 with a palette of granulating pigments (they show the relief by settling in its valleys)",
              "the peaks dry first and draw pigment to them: the paper shows in the dried ink (texture ~0.1)"),
         // --- Pigment ---
         real("pfBackDistribution", "2.5", closed(0, 8), pig, "thesis: scale of the back-trace distance of pigment advection"),
@@ -191,9 +193,11 @@ std::vector<ParamDef> make_table()
         real("glueAmount", "0.3", closed(0, 1), flow, "glue concentration of the deposited water",
              "twice theta: ink with binder (thesis 2.1), so fronts follow the pinning texture: toes"),
         // --- Pigments (docs/pigments.md) ---
-        text("pigments", "", pigment,
+        text("pigments", "dye-cyan, dye-magenta, dye-yellow", pigment,
              "the palette a frame's colour is split into, rendered by Kubelka-Munk: up to 8 of the library's "
-             "pigments (inkplay -c lists them), comma-separated; empty: each colour channel is one ink (thesis eq. 6)"),
+             "pigments (inkplay -c lists them), comma-separated; none: each colour channel is one ink, rendered as "
+             "1 - C (thesis eq. 6; InkPlay's default before the palettes)",
+             "three dyes that reproduce the thesis ink's look (docs/pigments.md)"),
         real("pigmentRate", "0.5", closed(0, 100), pigment,
              "a palette's pigments settle out of wet paper at pigmentRate x density x (1 - height x granularity) a "
              "step and lift off it at pigmentRate x density x (1 + (height - 1) x granularity) / staining (Curtis "

@@ -115,12 +115,6 @@ void apply_presets(ParamSet& params)
                 throw Error(ErrorKind::internal, origin + ": " + key + ": " + *problem);
         }
     }
-    // A palette's pigments show the paper's height by their granularity (they settle
-    // in its valleys, docs/pigments.md); the relief's uneven drying, which puts the
-    // thesis ink on the peaks instead, would undo it, so it is off unless set.
-    if (!OIIO::Strutil::strip(params.text("pigments")).empty() && params.origin("epsilonRelief") == "default")
-        if (auto problem = params.set(*find_param("epsilonRelief"), {"0"}, "pigments (granulation shows the relief)"))
-            throw Error(ErrorKind::internal, "epsilonRelief: " + *problem);
 }
 
 ParamSet with_paper(const ParamSet& params, const std::string& paper)

@@ -32,8 +32,7 @@ struct PresetFamily {
 const std::vector<PresetFamily>& preset_families();
 
 /// Sets the values of each family's chosen preset on every parameter still at its
-/// default, with the origin "<selector> <name>" ("paper xuan", "motionVectors blender");
-/// with a palette (`pigments`), epsilonRelief 0 unless set (docs/pigments.md).
+/// default, with the origin "<selector> <name>" ("paper xuan", "motionVectors blender").
 void apply_presets(ParamSet& params);
 
 /// `params` as a shot on the paper preset `paper` would have them (a paper per object,

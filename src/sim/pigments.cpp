@@ -25,10 +25,13 @@ const std::vector<Pigment>& published_pigments()
         // InkPlay's own: three dyes, each absorbing one channel only and scattering
         // nothing, so that a palette of them shows any colour and one colour alone looks
         // as thesis eq. 6 renders it (a unit of dye passes 2 % of its channel twice:
-        // K = -ln(0.02) / 2 is the render's darkest unit of ink, render.cpp).
-        {"dye-cyan", {1.956f, 0.f, 0.f}, {0.f, 0.f, 0.f}, 0.02f, 1.0f, 0.f},
-        {"dye-magenta", {0.f, 1.956f, 0.f}, {0.f, 0.f, 0.f}, 0.02f, 1.0f, 0.f},
-        {"dye-yellow", {0.f, 0.f, 1.956f}, {0.f, 0.f, 0.f}, 0.02f, 1.0f, 0.f},
+        // K = -ln(0.02) / 2 is the render's darkest unit of ink, render.cpp). Dissolved,
+        // not particles: nothing settles by weight or lifts (density 0: only MoXi's
+        // fixture, where the water leaves them, as the thesis ink), and they stain (10:
+        // water over a dried wash lifts 5 % of it). The default palette: docs/pigments.md.
+        {"dye-cyan", {1.956f, 0.f, 0.f}, {0.f, 0.f, 0.f}, 0.f, 10.f, 0.f},
+        {"dye-magenta", {0.f, 1.956f, 0.f}, {0.f, 0.f, 0.f}, 0.f, 10.f, 0.f},
+        {"dye-yellow", {0.f, 0.f, 1.956f}, {0.f, 0.f, 0.f}, 0.f, 10.f, 0.f},
     };
     return pigments;
 }

@@ -42,9 +42,12 @@ def test_the_checkpoint_holds_every_plane_losslessly_with_its_hash(tmp):
     spec = inp.spec()
     names = set(spec.channelnames)
     for name in ["s", "rho", "ux", "uy", "rho_prev", "rho_trim", "evaporated", "h", "grain", "alum", "pinning",
-                 "relief", "kappa", "pinned", "deposited"] + ["f.%d" % i for i in range(9)] + ["%s.%d" % (l, c) for l in ("ps", "pf", "px")
-                                                                  for c in range(5)]:
+                 "relief", "kappa", "pinned", "deposited", "dried"] + ["f.%d" % i for i in range(9)] + [
+                     "%s.%d" % (l, c) for l in ("ps", "pf", "px") for c in range(4)] + [
+                     "under.%d" % c for c in range(3)]:
         assert name in names, name
+    # The default palette's three dyes and glue; no alpha pigment (a palette that accumulates)
+    assert "ps.4" not in names and spec.get_string_attribute("inkplay:alpha_pigment") == "0"
     assert spec.format == "float" and spec.get_string_attribute("compression") == "zip"
     assert spec.get_string_attribute("inkplay:step") == "6"
     assert spec.get_string_attribute("inkplay:state_hash").startswith("xxh64:")

@@ -15,7 +15,7 @@ def test_exr_output_is_premultiplied_rgba_with_named_aov_layers_and_the_compress
     px, spec = read_image(str(tmp / "out.0005.exr"))
     names = list(spec.channelnames)
     assert names[:4] == ["R", "G", "B", "A"]
-    for layer in ("water.Y", "velocity.x", "velocity.y", "fixture.C", "kappa.Y"):
+    for layer in ("water.Y", "velocity.x", "velocity.y", "fixture.dye-cyan", "kappa.Y"):
         assert layer in names
     assert spec.get_string_attribute("compression") == "piz"
     assert spec.format == "half"

@@ -65,7 +65,7 @@ def test_in_follow_the_paper_and_the_dried_ink_move_with_a_pan_and_in_accumulate
     rc, _, err = run(tmp / "pan.#.exr", "-o", tmp / "a.#.exr", *CUSTOM, *common)
     assert rc == 0, err
     inner = np.s_[4:-4, 8:-8]  # (what came in at the left edge is fresh paper)
-    for channel_name in ("grain.Y", "fixture.C"):
+    for channel_name in ("grain.Y", "fixture.dye-cyan"):
         follow = shift_of(channel(tmp / "f.0004.exr", channel_name)[inner], channel(tmp / "f.0005.exr", channel_name)[inner])
         assert abs(follow - 3.5) < 0.25, (channel_name, follow)
     grain = shift_of(channel(tmp / "a.0004.exr", "grain.Y")[inner], channel(tmp / "a.0005.exr", "grain.Y")[inner])

@@ -67,6 +67,24 @@ def test_unknown_and_bad_pigments_are_named(tmp):
     assert rc == 78 and "bad.txt:1: pigment mud" in err and "neither absorbs nor scatters" in err, err
 
 
+def test_the_default_palette_is_three_dyes_close_to_the_thesis_ink_which_none_or_empty_still_gives(tmp):
+    write_image(str(tmp / "wash.tif"), square(96, 40, (0.45, 0.5, 0.62)))
+    out = {}
+    for name, sets in (("default", []), ("none", ["--set", "pigments=none"]), ("empty", ["--set", "pigments="])):
+        rc, _, err = run(tmp / "wash.tif", "-o", tmp / (name + ".#.exr"), "-q", "--set", "simStepExit=1", "--set",
+                         "stepsPerFrame=1200", "--aov", "fixture", *sets)
+        assert rc == 0, err
+        out[name] = read_image(str(tmp / (name + ".0001.exr")))
+    (dyes, dyes_spec), (none, _), (empty, _) = out["default"], out["none"], out["empty"]
+    assert np.array_equal(none, empty)  # none and the empty value: the thesis ink, bit for bit
+    assert "fixture.dye-cyan" in dyes_spec.channelnames  # the default carries the dyes
+    over = lambda px: px[..., :3] + (1 - px[..., 3:4])
+    inked = (dyes[..., 3] > 0.01) | (none[..., 3] > 0.01)
+    diff = np.abs(over(dyes) - over(none)).max(-1)[inked]
+    print("default vs thesis ink: median %.4f, p90 %.4f" % (np.median(diff), np.percentile(diff, 90)))
+    assert 0 < np.median(diff) < 0.03 and np.percentile(diff, 90) < 0.1  # close (docs/pigments.md), not the same
+
+
 def dried_wash(tmp, pigment, *sets, steps=4000, name=None):
     name = name or pigment
     write_image(str(tmp / "wash.tif"), square(160, 120, (0.3, 0.35, 0.75)))
@@ -82,9 +100,11 @@ def dried_wash(tmp, pigment, *sets, steps=4000, name=None):
 @pytest.mark.parametrize("paper", ["sized-xuan", "cold-press"])
 def test_granulating_pigment_settles_in_the_papers_valleys(tmp, paper):
     # (On xuan papers the height is the fibres' density, on cold-press a felt.)
+    # Granulation alone: the relief's uneven drying (on, unless set, for a palette whose
+    # pigments do not granulate: it draws ink to the peaks, r ~ +0.9) off for both.
     r = {}
     for pigment in ("flat-blue", "granular-blue"):
-        px, spec = dried_wash(tmp, pigment, "paper=" + paper)
+        px, spec = dried_wash(tmp, pigment, "paper=" + paper, "epsilonRelief=0")
         assert layer(px, spec, "water.Y").max() == 0  # dried
         core = (slice(40, 120), slice(40, 120))
         d, height = density(px)[core].ravel(), layer(px, spec, "height.Y")[core].ravel()

@@ -38,7 +38,7 @@ def test_dry_brush_touches_only_the_papers_peaks_when_the_brush_is_dry(tmp, pape
         px, spec = read_image(str(tmp / "dry.0001.exr"))
         assert layer(px, spec, "water.Y").max() == 0
         height = layer(px, spec, "height.Y")[square]
-        covered = layer(px, spec, "fixture.C")[square] > 1e-3
+        covered = layer(px, spec, "fixture.dye-cyan")[square] > 1e-3
         coverage.append(covered.mean())
         if water == "0.3":  # a dry brush: only the peaks
             assert np.median(height[covered]) > np.median(height) + 0.15, (np.median(height[covered]), np.median(height))
@@ -50,7 +50,7 @@ def test_dry_brush_touches_only_the_papers_peaks_when_the_brush_is_dry(tmp, pape
                      "stepsPerFrame=1500", "--set", "waterAmount=0.3", "--set", "paper=" + paper, "--aov", "fixture")
     assert rc == 0, err
     px, spec = read_image(str(tmp / "off.0001.exr"))
-    assert (layer(px, spec, "fixture.C")[square] > 1e-3).mean() > 0.99
+    assert (layer(px, spec, "fixture.dye-cyan")[square] > 1e-3).mean() > 0.99
 
 
 @pytest.mark.parametrize("palette", ["", "french-ultramarine"])

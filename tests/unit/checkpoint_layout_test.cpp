@@ -46,7 +46,8 @@ TEST_CASE("a_palette_shot_carries_the_alpha_pigment_only_where_it_follows")
 {
     CHECK(app::channels(palette_shot("accumulate")) == sim::Channels{3, false});
     CHECK(app::channels(palette_shot("follow")) == sim::Channels{3, true});
-    CHECK(app::channels(config::resolve_params("", {})) == sim::Channels{3, true});  // the thesis' ink reads it
+    // The thesis ink reads it (its render), and so does follow's refresh.
+    CHECK(app::channels(config::resolve_params("", {"pigments=none"})) == sim::Channels{3, true});
     CHECK(sim::Channels{3, false}.count() == 4);
     CHECK(sim::Channels{3, false}.alpha() == -1);
 }

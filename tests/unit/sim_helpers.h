@@ -13,7 +13,9 @@ namespace inkplay::test {
 
 /// The shipped defaults, exactly as a run without a config file gets them (the
 /// default paper preset included).
-inline sim::InkParams default_params() { return app::ink_params(config::resolve_params("", {})); }
+/// The defaults, with the thesis' ink (no palette): the model's own tests are on the ink
+/// every palette builds on; a palette's pigments have tests of their own.
+inline sim::InkParams default_params() { return app::ink_params(config::resolve_params("", {"pigments=none"})); }
 
 /// A disc of water `water` carrying ink of concentration `ink` (and glue `glue`).
 inline sim::Stamp disc_stamp(int w, int h, float cx, float cy, float radius, float water, float ink = 0.6f,

@@ -491,12 +491,13 @@ void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, 
                 if (nc == kDefaultConstituents || nc == kPaletteConstituents) {
                     for (int c = 0; c < nc; ++c)
                         out[c] = result(y, c);
+                    float* const* to = out.data();
                     if (nc == kDefaultConstituents)
-                        p.hindrance_rows ? advect_block<kDefaultConstituents, true>(st, p, y, b0, n, old, out.data(), t)
-                                         : advect_block<kDefaultConstituents, false>(st, p, y, b0, n, old, out.data(), t);
+                        p.hindrance_rows ? advect_block<kDefaultConstituents, true>(st, p, y, b0, n, old, to, t)
+                                         : advect_block<kDefaultConstituents, false>(st, p, y, b0, n, old, to, t);
                     else
-                        p.hindrance_rows ? advect_block<kPaletteConstituents, true>(st, p, y, b0, n, old, out.data(), t)
-                                         : advect_block<kPaletteConstituents, false>(st, p, y, b0, n, old, out.data(), t);
+                        p.hindrance_rows ? advect_block<kPaletteConstituents, true>(st, p, y, b0, n, old, to, t)
+                                         : advect_block<kPaletteConstituents, false>(st, p, y, b0, n, old, to, t);
                 } else {
                     const float* rho_rows[3] = {old.row(-1, nc), old.row(0, nc), old.row(1, nc)};
                     if (p.hindrance_rows)
