@@ -287,34 +287,37 @@ void regenerate(State& st, const CarryRules& rules, Plane& stretch)
 /// (fresh), and those whose source lies past the canvas' last sites (where the ink is
 /// read from the edge, but coordinates read so would squeeze the paper), get the still
 /// world's paper.
-void carry_coordinates(Carried& c, const Sampler& s, Plane& scratch)
+void carry_coordinates(Carried& c, const Sampler& s, std::vector<Plane>& scratch)
 {
     const Affine& world = c.world;
     // Where no fresh paper is fading in, the fade stays 0 (a warp of zeros) and the
     // fresh paper's coordinates are the paper's own (each fade ends with paper = next,
     // and both are carried alike): copies, not warps, until some site fades again.
     const bool fading = any_above_zero(c.fade);
-    for (auto [plane, along_x] :
-         {std::pair{&c.paper_x, true}, {&c.paper_y, false}, {&c.next_x, true}, {&c.next_y, false}}) {
-        if (!fading && (plane == &c.next_x || plane == &c.next_y))
-            continue;
-        const bool is_x = along_x; // (a copy: lambdas may not capture a structured binding before C++20)
-        warp(*plane, scratch, s, 0.f);
-        std::swap(*plane, scratch);
-        Plane& p = *plane;
-        parallel_for_index(size_t(p.height()), [&](size_t yi) {
-            const int y = int(yi);
-            const std::int32_t* at = s.at.row(y);
-            const std::uint8_t* next = s.next.row(y);
-            for (int x = 0; x < p.width(); ++x)
-                if (at[x] < 0 || (next[x] & Sampler::kPastTheEdge))
-                    p.at(x, y) = float(is_x ? world.x(x, y) : world.y(x, y));
-        });
-    }
-    if (fading) {
-        warp(c.fade, scratch, s, 0.f);
-        std::swap(c.fade, scratch);
-    } else {
+    std::vector<Plane*> planes = {&c.paper_x, &c.paper_y};
+    if (fading)
+        planes.insert(planes.end(), {&c.next_x, &c.next_y, &c.fade});
+    if (scratch.size() < planes.size())
+        throw Error(ErrorKind::internal, "the carry's scratch holds fewer planes than the paper's coordinates");
+    // All in one warp (the sampler's rows read once for them), then swapped in.
+    std::vector<WarpJob> jobs;
+    for (size_t i = 0; i < planes.size(); ++i)
+        jobs.push_back({planes[i], &scratch[i]});
+    warp(jobs, s);
+    for (size_t i = 0; i < planes.size(); ++i)
+        std::swap(*planes[i], scratch[i]);
+    // The coordinates of sites with nothing carried: the still world's.
+    const int coordinates = fading ? 4 : 2;  // (x, y pairs; not the fade)
+    parallel_for_index(size_t(c.paper_x.height()), [&](size_t yi) {
+        const int y = int(yi);
+        const std::int32_t* at = s.at.row(y);
+        const std::uint8_t* next = s.next.row(y);
+        for (int x = 0; x < c.paper_x.width(); ++x)
+            if (at[x] < 0 || (next[x] & Sampler::kPastTheEdge))
+                for (int k = 0; k < coordinates; ++k)
+                    planes[size_t(k)]->at(x, y) = float(k % 2 == 0 ? world.x(x, y) : world.y(x, y));
+    });
+    if (!fading) {
         c.next_x = c.paper_x;
         c.next_y = c.paper_y;
     }
@@ -327,7 +330,7 @@ float paper_stretch(float dxdx, float dxdy, float dydx, float dydy, float scale)
     return stretch_of(dxdx, dxdy, dydx, dydy, scale);
 }
 
-void carry_paper(State& st, const Carry& carry, const CarryRules& rules, const Sampler& s, Plane& scratch)
+void carry_paper(State& st, const Carry& carry, const CarryRules& rules, const Sampler& s, std::vector<Plane>& scratch)
 {
     Carried& c = *st.carried;
     c.world = c.world.after(carry.camera);
@@ -345,7 +348,7 @@ void carry_paper(State& st, const Carry& carry, const CarryRules& rules, const S
         break;
     case PaperFollow::content:
         carry_coordinates(c, s, scratch);
-        regenerate(st, rules, scratch);
+        regenerate(st, rules, scratch[0]);
         break;
     }
     sample_paper(c, c.source, {&st.grain, &st.alum, &st.pinning, &st.relief});

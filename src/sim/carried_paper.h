@@ -11,8 +11,9 @@
 namespace inkplay::sim {
 
 /// Moves the paper's coordinates from frame n-1 to frame n (`s` samples the content's
-/// motion) and samples the textures at them. `scratch` is a plane of the canvas size.
-void carry_paper(State& st, const Carry& carry, const CarryRules& rules, const Sampler& s, Plane& scratch);
+/// motion) and samples the textures at them. `scratch`: at least five planes of the
+/// canvas size.
+void carry_paper(State& st, const Carry& carry, const CarryRules& rules, const Sampler& s, std::vector<Plane>& scratch);
 
 /// The grain, alum, pinning and relief of `paper` at each site's coordinates in `c`
 /// into `target`; where fresh paper is fading in (a few sites), the two mixed with

@@ -122,7 +122,7 @@ void carry_state(State& st, const Carry& carry, const CarryRules& rules)
     if (!st.under.empty())
         jobs.push_back({&st.dried, {&st.dried, nullptr}});
     warp_in_place(std::move(jobs), s, scratch, reads_water); // (six at a time now: the water planes are free)
-    carry_paper(st, carry, rules, s, scratch[0]);
+    carry_paper(st, carry, rules, s, scratch);
 }
 
 void follow_deposit(State& st, Stamp& stamp, const Plane& alpha, float refresh_rate)
