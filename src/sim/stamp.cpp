@@ -115,6 +115,11 @@ Stamp build_stamp(const FramePixels& frame, const StampRules& rules, Channels ch
             const float *r = frame.rgb[0].row(y), *g = frame.rgb[1].row(y), *b = frame.rgb[2].row(y);
             float amounts[Palette::kMaxPigments];
             for (int x = 0; x < w; ++x) {
+                if (!(per_water[x] > 0.f)) {  // no coverage (most of a frame): no fit, no pigment
+                    for (int c = 0; c < n; ++c)
+                        stamp.conc[c].row(y)[x] = 0.f;  // (the bits of amounts x 0: the amounts are >= 0)
+                    continue;
+                }
                 rules.palette->amounts({r[x], g[x], b[x]}, amounts);
                 for (int c = 0; c < n; ++c)
                     stamp.conc[c].row(y)[x] = amounts[c] * per_water[x];
