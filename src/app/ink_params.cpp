@@ -80,7 +80,8 @@ std::vector<sim::Pigment> own_pigments(const config::ParamSet& ps)
 std::shared_ptr<const sim::Palette> palette(const config::ParamSet& ps)
 {
     const std::string names = ps.text("pigments");
-    if (OIIO::Strutil::strip(names).empty() || OIIO::Strutil::iequals(OIIO::Strutil::strip(names), "none"))
+    const OIIO::string_view stripped = OIIO::Strutil::strip(names);
+    if (stripped.empty() || OIIO::Strutil::iequals(stripped, "none"))
         return nullptr;  // the thesis' ink
     auto palette = std::make_shared<sim::Palette>();
     const std::vector<sim::Pigment> own = own_pigments(ps);

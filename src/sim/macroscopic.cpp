@@ -40,8 +40,10 @@ void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books)
                 // The books: the boundary's share is what epsilon_b added to the rate.
                 const double from_sides = std::min(double(evaporated), double(epsilon_b * exposed));
                 const double from_top = double(evaporated) - from_sides;
-                surface += from_top;
-                boundary += double(evaporated) - from_top;
+                if (books.count_evaporation) {
+                    surface += from_top;
+                    boundary += double(evaporated) - from_top;
+                }
                 rho = after;
                 if (after == 0.f)
                     ux = uy = 0.f;

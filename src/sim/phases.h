@@ -42,8 +42,11 @@ struct Divergence {
 /// What the phases report about one tile in one step; Simulation adds the tiles up
 /// in tile order, so the sums do not depend on the threads.
 struct TileBooks {
-    double surface = 0;     ///< water removed by epsilon_s
-    double boundary = 0;    ///< water removed by epsilon_b
+    /// Count the water evaporation removes (surface, boundary): for the tests' books
+    /// only (Simulation::count_evaporation), and two sums in double a site otherwise.
+    bool count_evaporation = false;
+    double surface = 0;     ///< water removed by epsilon_s (when counted)
+    double boundary = 0;    ///< water removed by epsilon_b (when counted)
     Divergence divergence;  ///< the tile's first bad site, row by row
     bool water = false;     ///< any water left in the tile (s, rho or a distribution)
 };

@@ -204,8 +204,10 @@ void Simulation::step()
     State& st = m_state;
     const InkParams& p = m_params;
     plan_step();
-    for (int t : m_active)
+    for (int t : m_active) {
         m_books[t] = {};
+        m_books[t].count_evaporation = m_count_evaporation;
+    }
     const std::array<Plane, 2>* velocity = m_pending_velocity ? &*m_pending_velocity : nullptr;
     const bool impose = velocity || p.initial_velocity[0] != 0.f || p.initial_velocity[1] != 0.f;
     if (m_reference)
@@ -229,6 +231,14 @@ void Simulation::step()
         m_water_now[t] = m_books[t].water;
     }
     m_last_active = int(m_active.size());
+    m_evaporation_counted = m_count_evaporation;
+}
+
+const Evaporation& Simulation::last_evaporation() const
+{
+    if (!m_evaporation_counted)
+        throw Error(ErrorKind::internal, "the last step did not count its evaporation (Simulation::count_evaporation)");
+    return m_evaporation;
 }
 
 void Simulation::reference_phases()

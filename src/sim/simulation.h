@@ -70,7 +70,11 @@ public:
     /// Tiles the last step ran.
     int active_tiles() const { return m_last_active; }
     const InkParams& params() const { return m_params; }
-    const Evaporation& last_evaporation() const { return m_evaporation; }
+    /// Counts the water each step's evaporation removes, for last_evaporation() (off by
+    /// default: only the tests' books read it, and the count costs a step ~5 %).
+    void count_evaporation(bool on) { m_count_evaporation = on; }
+    /// The last step's evaporation; throws unless count_evaporation(true) came before it.
+    const Evaporation& last_evaporation() const;
 
     /// Total water sum(s + rho), summed in a fixed order.
     double total_water() const;
@@ -102,6 +106,8 @@ private:
     Scratch m_scratch;
     std::optional<std::array<Plane, 2>> m_pending_velocity;
     Evaporation m_evaporation;
+    bool m_count_evaporation = false;
+    bool m_evaporation_counted = false; ///< the last step counted it
 
     std::vector<Tile> m_tiles;
     int m_tiles_x = 0, m_tiles_y = 0;

@@ -32,6 +32,7 @@ TEST_CASE("evaporated_water_equals_what_the_evaporation_terms_removed")
     p.epsilon_s = 0.002f;
     p.epsilon_b = 0.3f;
     sim::Simulation sim(64, 64, p);
+    sim.count_evaporation(true);
     textured_paper(sim);
     sim.deposit(disc_stamp(64, 64, 32, 32, 10, 2.f));
     double removed = 0;
@@ -43,6 +44,20 @@ TEST_CASE("evaporated_water_equals_what_the_evaporation_terms_removed")
     CHECK(sim.last_evaporation().boundary >= 0);
     CHECK(removed > 0.1 * before);
     CHECK(std::fabs(before - sim.total_water() - removed) / before < 2e-5);
+}
+
+TEST_CASE("evaporation_is_counted_only_when_asked")
+{
+    // (the count costs the step; only the books above read it)
+    sim::InkParams p = default_params();
+    p.epsilon_s = 0.002f;
+    sim::Simulation sim(32, 32, p);
+    sim.deposit(disc_stamp(32, 32, 16, 16, 6, 2.f));
+    sim.step();
+    CHECK_THROWS(sim.last_evaporation());
+    sim.count_evaporation(true);
+    sim.step();
+    CHECK(sim.last_evaporation().surface > 0);
 }
 
 TEST_CASE("density_stays_non_negative_and_the_fixture_never_decreases")

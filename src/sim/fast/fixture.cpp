@@ -187,12 +187,14 @@ void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const flo
     const int exchanged = exchange_rates(p, rates);
     const bool all_directed = directed && p.mu_at && p.xi_at && p.eta_at;
     if (st.channels == kDefaultChannels && (all_directed || !directed)) {
-        if (all_directed)
-            exchanged ? fixture_sites<kDefaultChannels, true, true>(st, p, y, x0, x1, flow_in, flow_out, rates)
-                      : fixture_sites<kDefaultChannels, true, false>(st, p, y, x0, x1, flow_in, flow_out, rates);
+        if (all_directed && exchanged)
+            fixture_sites<kDefaultChannels, true, true>(st, p, y, x0, x1, flow_in, flow_out, rates);
+        else if (all_directed)
+            fixture_sites<kDefaultChannels, true, false>(st, p, y, x0, x1, flow_in, flow_out, rates);
+        else if (exchanged)
+            fixture_sites<kDefaultChannels, false, true>(st, p, y, x0, x1, flow_in, flow_out, rates);
         else
-            exchanged ? fixture_sites<kDefaultChannels, false, true>(st, p, y, x0, x1, flow_in, flow_out, rates)
-                      : fixture_sites<kDefaultChannels, false, false>(st, p, y, x0, x1, flow_in, flow_out, rates);
+            fixture_sites<kDefaultChannels, false, false>(st, p, y, x0, x1, flow_in, flow_out, rates);
         return;
     }
     if (st.channels == kPaletteOfThree && exchanged && (all_directed || !directed)) {

@@ -146,6 +146,8 @@ void macroscopic(State& st, const std::array<Plane*, d2q9::q>& lattice, Plane& r
                 if (notes.bad[j] && (!d.found || y < d.y || (y == d.y && b0 + j < d.x)))
                     books.divergence = {true, b0 + j, y, notes.before[j], notes.speed[j]};
             }
+            if (!books.count_evaporation)
+                continue;
             // The books, as sim::macroscopic splits them (summed in ordered_sum's order).
             boundary += ordered_sum(n, [&](int j) {
                 const double gone = double(notes.before[j]) - double(notes.after[j]);
