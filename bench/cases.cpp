@@ -360,12 +360,23 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
     sim.mutable_state().carry_along();
     stroke.mutable_state().carry_along();
     const sim::FrameVectors before = moving_vectors(w, h, w * 0.4), now = moving_vectors(w, h, w * 0.4 + 12);
-    std::optional<sim::Carry> carry;
-    const double find = time_per_step([&] { carry = motion::carry_between(&before, now, 1.f); }, quick ? 3 : 5, 1);
-    const double transport =
-        time_per_step([&] { sim::carry_state(sim.mutable_state(), *carry, sim::CarryRules{}); }, quick ? 3 : 5, 1);
-    const double partly =
-        time_per_step([&] { sim::carry_state(stroke.mutable_state(), *carry, sim::CarryRules{}); }, quick ? 3 : 5, 1);
+    // As the CLI runs them: the carry found, then handed to the state (its vectors become
+    // the state's record of the motion); a copy of it, untimed, carries the stroke.
+    std::vector<double> finds, transports, partlies;
+    for (int r = 0; r <= (quick ? 3 : 5); ++r) { // (the first a warm-up)
+        auto t0 = Clock::now();
+        std::optional<sim::Carry> carry = motion::carry_between(&before, now, 1.f);
+        const double find = seconds_since(t0);
+        sim::Carry copy = *carry;
+        t0 = Clock::now();
+        sim::carry_state(sim.mutable_state(), std::move(*carry), sim::CarryRules{});
+        const double transport = seconds_since(t0);
+        t0 = Clock::now();
+        sim::carry_state(stroke.mutable_state(), std::move(copy), sim::CarryRules{});
+        if (r > 0)
+            finds.push_back(find), transports.push_back(transport), partlies.push_back(seconds_since(t0));
+    }
+    const double find = median(finds), transport = median(transports), partly = median(partlies);
     std::vector<Result> results;
     for (auto [what, t] : {std::pair{"vectors to carry", find}, {"carry the state and paper", transport},
                            {"both", find + transport}, {"carry, wet over a tenth", partly},

@@ -370,7 +370,7 @@ private:
                                           frame.number, frame.number));
             if (auto c = motion::carry_between(consecutive ? &*m_vectors : nullptr, *pixels.motion,
                                                float(m_job.params.real("disocclusionTolerance"))))
-                m_shot.carry(*c);
+                m_shot.carry(std::move(*c));
         }
         m_vectors = std::move(pixels.motion);
         m_vectors_number = frame.number;

@@ -103,10 +103,10 @@ void Shot::deposit(const sim::FramePixels& pixels)
     m_simulation.deposit(stamp);
 }
 
-void Shot::carry(const sim::Carry& carry)
+void Shot::carry(sim::Carry&& carry)
 {
     if (m_follow)
-        sim::carry_state(m_simulation.mutable_state(), carry, m_carry_rules);
+        sim::carry_state(m_simulation.mutable_state(), std::move(carry), m_carry_rules);
 }
 
 void Shot::step(int steps)

@@ -57,7 +57,7 @@ public:
     void direct(const sim::FramePixels& pixels) { m_simulation.direct(pixels.site); }
     /// Temporal follow: carries the paper and its ink from the last frame onto the next
     /// (before its deposit). Nothing in accumulate.
-    void carry(const sim::Carry& carry);
+    void carry(sim::Carry&& carry);
     bool follows() const { return m_follow; }
     /// `steps` steps (stepsPerFrame when < 0).
     void step(int steps = -1);

@@ -3,6 +3,7 @@
 #include "sim/warp.h"
 
 #include <cmath>
+#include <memory>
 
 namespace inkplay::motion {
 
@@ -31,15 +32,20 @@ Field decode_field(Plane x, Plane y, bool negate_x, bool negate_y, const Convent
     return {std::move(x), std::move(y)};
 }
 
-/// `field` at each site's source p + b(p); NaN where that is outside the canvas.
-Field sample_at_sources(const Field& field, const Field& backward)
+/// `field` at each site's source, by the sampler of the backward vectors b (p + b(p));
+/// NaN where that is outside the canvas.
+Field sample_at_sources(const Field& field, const sim::Sampler& s)
 {
-    const sim::Sampler s(backward.dx, backward.dy, MaskPlane());
     Field out{Plane(field.dx.width(), field.dx.height(), Plane::Uninitialized{}),
               Plane(field.dx.width(), field.dx.height(), Plane::Uninitialized{})};
     sim::warp(field.dx, out.dx, s, NAN);
     sim::warp(field.dy, out.dy, s, NAN);
     return out;
+}
+
+Field sample_at_sources(const Field& field, const Field& backward)
+{
+    return sample_at_sources(field, sim::Sampler(backward.dx, backward.dy, MaskPlane()));
 }
 
 } // namespace
@@ -179,7 +185,9 @@ std::optional<sim::Carry> carry_between(const sim::FrameVectors* previous, const
         const Field* forward_before = previous->forward   ? &previous->primary
                                       : previous->reverse ? &*previous->reverse
                                                           : nullptr;
-        const Field expected = sample_at_sources(forward_before ? *forward_before : previous->primary, *backward);
+        // (by the sampler of the backward vectors, which then carries the state)
+        auto sampler = std::make_shared<sim::Sampler>(backward->dx, backward->dy, MaskPlane());
+        const Field expected = sample_at_sources(forward_before ? *forward_before : previous->primary, *sampler);
         const float sign = forward_before ? 1.f : -1.f; // b + f = 0, or b - b_before = 0
         sim::parallel_for_index(size_t(h), [&](size_t yi) {
             const int y = int(yi);
@@ -195,6 +203,8 @@ std::optional<sim::Carry> carry_between(const sim::FrameVectors* previous, const
                 fresh[x] = std::uint8_t(int(ex == ex) & int(mx * mx + my * my > allowed * allowed));
             }
         });
+        sampler->leave_fresh(carry.fresh);
+        carry.sampler = std::move(sampler);
     }
     carry.camera = fit_camera(*backward, carry.fresh);
     carry.dx = std::move(backward->dx);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace inkplay::sim {
@@ -74,12 +75,22 @@ std::vector<std::uint8_t> wet_rows(const State& st)
 
 void carry_state(State& st, const Carry& carry, const CarryRules& rules)
 {
+    carry_state(st, Carry(carry), rules);
+}
+
+void carry_state(State& st, Carry&& carry, const CarryRules& rules)
+{
     Carried& c = *st.carried;
-    c.moved_x = carry.dx;
-    c.moved_y = carry.dy;
-    if (is_still(carry))
+    const bool still = is_still(carry);
+    std::optional<Sampler> own;
+    const bool given = carry.sampler && carry.sampler->width() == st.width() && carry.sampler->height() == st.height();
+    if (!still && !given)
+        own.emplace(carry.dx, carry.dy, carry.fresh);
+    c.moved_x = std::move(carry.dx);
+    c.moved_y = std::move(carry.dy);
+    if (still)
         return;
-    const Sampler s(carry.dx, carry.dy, carry.fresh);
+    const Sampler& s = own ? *own : *carry.sampler;
     std::vector<Plane>& scratch = c.scratch;
     scratch.resize(kWarpGroup + 2);
     for (Plane& p : scratch)

@@ -13,8 +13,10 @@
 #include "sim/planes.h"
 #include "sim/stamp.h"
 #include "sim/state.h"
+#include "sim/warp.h"
 
 #include <cstddef>
+#include <memory>
 
 namespace inkplay::sim {
 
@@ -23,6 +25,9 @@ struct Carry {
     Plane dx, dy;    ///< backward, in sites: site (x, y) was at (x + dx, y + dy) a frame ago
     MaskPlane fresh; ///< 1 where that was hidden (or outside the frame): fresh paper, no ink
     Affine camera;   ///< the camera's part of the motion (screen now -> a frame ago)
+    /// Where each site reads (dx, dy, fresh), when the vectors' check made it; else the
+    /// carry makes it.
+    std::shared_ptr<const Sampler> sampler;
 };
 
 enum class PaperFollow {
@@ -40,6 +45,9 @@ struct CarryRules {
 /// Carries `st` (which must carry_along()) from frame n-1 to frame n. A zero motion
 /// changes no bit.
 void carry_state(State& st, const Carry& carry, const CarryRules& rules);
+/// The same, taking the carry's vectors for the state's record of the motion instead
+/// of copying them.
+void carry_state(State& st, Carry&& carry, const CarryRules& rules);
 
 /// Temporal follow's deposit (docs/model.md "Moving shots"): the frame's ink goes where
 /// the carried paper lacks it, the part of the frame's alpha above the coverage

@@ -43,20 +43,60 @@ void sampler_row(const float* dx, const float* dy, const std::uint8_t* fresh, in
 Sampler::Sampler(const Plane& dx, const Plane& dy, const MaskPlane& fresh)
     : at(dx.width(), dx.height(), image::PlaneT<std::int32_t>::Uninitialized{}),
       fx(dx.width(), dx.height(), Plane::Uninitialized{}), fy(dx.width(), dx.height(), Plane::Uninitialized{}),
-      next(dx.width(), dx.height(), MaskPlane::Uninitialized{}), m_width(dx.width()), m_height(dx.height())
+      next(dx.width(), dx.height(), MaskPlane::Uninitialized{}), m_width(dx.width()), m_height(dx.height()),
+      m_stride(std::int32_t(dx.stride()))
 {
-    const auto stride = std::int32_t(dx.stride());
+    const std::int32_t stride = m_stride;
     const std::vector<std::uint8_t> nothing_fresh(fresh.empty() ? size_t(m_width) : 0, 0);
     parallel_for_index(size_t(m_height), [&](size_t yi) {
         const int y = int(yi);
         sampler_row(dx.row(y), dy.row(y), fresh.empty() ? nothing_fresh.data() : fresh.row(y), y, m_width, m_height,
                     stride, at.row(y), fx.row(y), fy.row(y), next.row(y));
     });
+    find_runs(nullptr);
+}
+
+void Sampler::leave_fresh(const MaskPlane& fresh)
+{
+    if (fresh.empty())
+        return;
+    std::vector<std::uint8_t> redo(size_t(m_height), 0);
+    parallel_for_index(size_t(m_height), [&](size_t yi) {
+        const int y = int(yi);
+        const std::uint8_t* is_fresh = fresh.row(y);
+        if (std::all_of(is_fresh, is_fresh + m_width, [](std::uint8_t f) { return f == 0; }))
+            return; // (most rows: as they are)
+        std::int32_t* a = at.row(y);
+        float *x_share = fx.row(y), *y_share = fy.row(y);
+        std::uint8_t* n = next.row(y);
+        int any = 0;
+        for (int x = 0; x < m_width; ++x) { // (sampler_row's values where a site does not read)
+            const bool reads = is_fresh[x] == 0;
+            any |= int(!reads) & int(a[x] >= 0);
+            a[x] = reads ? a[x] : -1;
+            x_share[x] = keep_if(reads, x_share[x]);
+            y_share[x] = keep_if(reads, y_share[x]);
+            n[x] = reads ? n[x] : 0;
+        }
+        redo[yi] = std::uint8_t(any);
+    });
+    find_runs(&redo);
+}
+
+void Sampler::find_runs(const std::vector<std::uint8_t>* redo)
+{
     // The runs, row by row (each row's own list, then joined in order), and the source
     // rows each row reads.
     std::vector<std::vector<Run>> rows(static_cast<size_t>(m_height));
-    source_rows.assign(size_t(m_height), {m_height, -1});
+    if (!redo)
+        source_rows.assign(size_t(m_height), {m_height, -1});
+    const std::int32_t stride = m_stride;
     parallel_for_index(size_t(m_height), [&](size_t yi) {
+        if (redo && !(*redo)[yi]) { // (as they were)
+            rows[yi].assign(runs.begin() + row_runs[yi], runs.begin() + row_runs[yi + 1]);
+            return;
+        }
+        source_rows[yi] = {m_height, -1};
         const std::int32_t* a = at.row(int(yi));
         const std::uint8_t* n = next.row(int(yi));
         // (the least and the greatest offset read: their rows, and the one below the
@@ -86,6 +126,8 @@ Sampler::Sampler(const Plane& dx, const Plane& dy, const MaskPlane& fresh)
             x = end;
         }
     });
+    runs.clear();
+    row_runs.clear();
     row_runs.reserve(size_t(m_height) + 1);
     for (const auto& r : rows) {
         row_runs.push_back(std::uint32_t(runs.size()));

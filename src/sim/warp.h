@@ -20,6 +20,11 @@ class Sampler {
     /// more than half a site outside the canvas, it reads nothing (the fresh value).
     /// `fresh` may be empty (nothing fresh).
     Sampler(const Plane& dx, const Plane& dy, const MaskPlane& fresh);
+    /// Makes it the sampler of the same motion with `fresh` (its sites read nothing):
+    /// what constructing it with that mask gives, bit for bit, for the cost of the rows
+    /// that have fresh sites (the disocclusion check samples by the motion before it
+    /// knows what is fresh; the carry then uses the same sampler).
+    void leave_fresh(const MaskPlane& fresh);
 
     int width() const { return m_width; }
     int height() const { return m_height; }
@@ -48,7 +53,11 @@ class Sampler {
     static constexpr size_t bytes_per_site = sizeof(std::int32_t) + 2 * sizeof(float) + sizeof(std::uint8_t);
 
   private:
+    /// The runs and source rows of every row, or of the rows `redo` marks (the others
+    /// keep theirs).
+    void find_runs(const std::vector<std::uint8_t>* redo);
     int m_width = 0, m_height = 0;
+    std::int32_t m_stride = 0; ///< the sampled planes' row stride, in values
 };
 
 /// dst(x, y) = src at the sampler's position, or `fresh_value`.

@@ -10,6 +10,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstring>
 
 using namespace inkplay;
 
@@ -175,6 +176,52 @@ TEST_CASE("what_a_moving_disc_uncovers_is_fresh_and_the_rest_carries")
     CHECK(carry->dx.at(30, 16) == -4.f);
     CHECK(carry->camera.m[0] == doctest::Approx(0.0)); // the camera stands
     CHECK(carry->camera.m[1] == doctest::Approx(1.0));
+}
+
+TEST_CASE("the_checks_sampler_is_the_one_the_carry_would_make_bit_for_bit")
+{
+    // A turning, zooming camera and a square that moves its own way: fresh sites behind
+    // the square and past the edges, fractional positions everywhere.
+    const int w = 72, h = 40;
+    auto frame = [&](int left) {
+        sim::FrameVectors v;
+        v.primary = similarity(w, h, 1.01, 0.01, -1.3, 0.4);
+        v.reverse = similarity(w, h, 1.0 / 1.01, -0.01, 1.3, -0.4);
+        for (int y = 10; y < 26; ++y)
+            for (int x = left; x < left + 14; ++x) {
+                v.primary.dx.at(x, y) = -5.25f, v.primary.dy.at(x, y) = 1.5f;
+                v.reverse->dx.at(x, y) = 5.25f, v.reverse->dy.at(x, y) = -1.5f;
+            }
+        return v;
+    };
+    const sim::FrameVectors before = frame(20), now = frame(25);
+    const auto carry = motion::carry_between(&before, now, 1.f);
+    REQUIRE(carry);
+    REQUIRE(carry->sampler);
+    int fresh = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            fresh += carry->fresh.at(x, y);
+    CHECK(fresh > 20); // (the check found some: leave_fresh had work)
+    const sim::Sampler made(carry->dx, carry->dy, carry->fresh);
+    const sim::Sampler& shared = *carry->sampler;
+    auto same = [](const auto& a, const auto& b) {
+        for (int y = 0; y < a.height(); ++y)
+            if (std::memcmp(a.row(y), b.row(y), sizeof(*a.row(y)) * size_t(a.width())) != 0)
+                return false;
+        return true;
+    };
+    CHECK(same(made.at, shared.at));
+    CHECK(same(made.fx, shared.fx));
+    CHECK(same(made.fy, shared.fy));
+    CHECK(same(made.next, shared.next));
+    CHECK(made.row_runs == shared.row_runs);
+    CHECK(made.source_rows == shared.source_rows);
+    REQUIRE(made.runs.size() == shared.runs.size());
+    for (size_t i = 0; i < made.runs.size(); ++i) {
+        const sim::Sampler::Run &a = made.runs[i], &b = shared.runs[i];
+        CHECK((a.x0 == b.x0 && a.x1 == b.x1 && a.base == b.base && a.contiguous == b.contiguous));
+    }
 }
 
 TEST_CASE("without_vectors_back_nothing_carries")

@@ -234,6 +234,33 @@ TEST_CASE("a_fractional_translation_conserves_water_and_every_pigment")
     CHECK(mx / m == doctest::Approx(32 + 5 * 1.37).epsilon(0.01));
 }
 
+TEST_CASE("a_carry_given_its_sampler_moves_the_state_as_one_that_makes_its_own")
+{
+    // carry_between hands the carry the sampler its check made (motion_vectors_test:
+    // the same sampler); the carry then takes it instead of making one, and the carry's
+    // vectors instead of copying them.
+    sim::Simulation given = wet_disc(48, 40), made = wet_disc(48, 40);
+    sim::Carry carry = translation(48, 40, 2.6f, -1.3f);
+    for (int y = 10; y < 20; ++y)
+        for (int x = 8; x < 18; ++x)
+            carry.fresh.at(x, y) = 1;
+    auto sampler = std::make_shared<sim::Sampler>(carry.dx, carry.dy, image::MaskPlane());
+    sampler->leave_fresh(carry.fresh);
+    sim::Carry with = carry;
+    with.sampler = sampler;
+    sim::carry_state(given.mutable_state(), std::move(with), {});
+    sim::carry_state(made.mutable_state(), carry, {});
+    std::vector<std::string> differ;
+    sim::for_each_plane(given.state(), [&](const std::string& name, const image::Plane& p) {
+        sim::for_each_plane(made.state(), [&](const std::string& other, const image::Plane& q) {
+            if (name == other && !same_bits(p, q))
+                differ.push_back(name);
+        });
+    });
+    CHECK_MESSAGE(differ.empty(), (differ.empty() ? std::string() : differ[0]));
+    CHECK(given.state().carried->moved_x.at(5, 5) == -2.6f); // the vectors, taken
+}
+
 TEST_CASE("fresh_sites_are_dry_clean_paper")
 {
     sim::Simulation sim = wet_disc(48, 40);
