@@ -218,56 +218,51 @@ struct Sums {
     double n = 0, px = 0, py = 0, qx = 0, qy = 0, pp = 0, pq = 0, cross = 0;
 };
 
-/// Least squares of q = s R p + t over the sites `use_site` keeps, summed by rows in a fixed
-/// order (the same bits for any thread count). One site in four (every other row and
-/// column) is plenty for four unknowns, and four times cheaper.
+/// Sites of the fit: one in kFitStep along each axis (one in 16: some 130,000 at HD, for
+/// four unknowns).
+constexpr int kFitStep = 4;
+
+/// Least squares of q = s R p + t over the sites `use_site` keeps, in one pass: the sums
+/// of p, q and their products about the canvas' centre (coordinates of at most half the
+/// canvas: the centred moments below lose no digits that matter), by rows in a fixed
+/// order (the same bits for any thread count).
 template <typename Use> sim::Affine fit_similarity(const Field& b, Use&& use_site)
 {
     const int w = b.dx.width(), h = b.dx.height();
-    // (Only the even rows and columns are visited: the odd rows' sums stay zero, added
-    // in their places as before.)
-    // Two passes: the means, then the centred moments (stable for large coordinates).
-    std::vector<Sums> rows(static_cast<size_t>(h));
-    sim::parallel_for_index(size_t(h + 1) / 2, [&](size_t half) {
-        const int y = int(2 * half);
+    const double ox = 0.5 * w, oy = 0.5 * h;
+    std::vector<Sums> rows(static_cast<size_t>(h + kFitStep - 1) / kFitStep);
+    sim::parallel_for_index(rows.size(), [&](size_t r) {
+        const int y = int(r) * kFitStep;
         Sums s;
-        for (int x = 0; x < w; x += 2)
+        for (int x = 0; x < w; x += kFitStep)
             if (use_site(x, y)) {
+                const double px = x - ox, py = y - oy;
+                const double qx = x + double(b.dx.at(x, y)) - ox, qy = y + double(b.dy.at(x, y)) - oy;
                 s.n += 1;
-                s.px += x;
-                s.py += y;
-                s.qx += x + double(b.dx.at(x, y));
-                s.qy += y + double(b.dy.at(x, y));
-            }
-        rows[size_t(y)] = s;
-    });
-    Sums mean;
-    for (const Sums& r : rows) {
-        mean.n += r.n, mean.px += r.px, mean.py += r.py, mean.qx += r.qx, mean.qy += r.qy;
-    }
-    if (mean.n < 3)
-        return {};
-    const double mpx = mean.px / mean.n, mpy = mean.py / mean.n, mqx = mean.qx / mean.n, mqy = mean.qy / mean.n;
-    sim::parallel_for_index(size_t(h + 1) / 2, [&](size_t half) {
-        const int y = int(2 * half);
-        Sums s;
-        for (int x = 0; x < w; x += 2)
-            if (use_site(x, y)) {
-                const double px = x - mpx, py = y - mpy;
-                const double qx = x + double(b.dx.at(x, y)) - mqx, qy = y + double(b.dy.at(x, y)) - mqy;
+                s.px += px, s.py += py, s.qx += qx, s.qy += qy;
                 s.pp += px * px + py * py;
                 s.pq += px * qx + py * qy;
                 s.cross += px * qy - py * qx;
             }
-        rows[size_t(y)] = s;
+        rows[r] = s;
     });
-    Sums m;
+    Sums t;
     for (const Sums& r : rows) {
-        m.pp += r.pp, m.pq += r.pq, m.cross += r.cross;
+        t.n += r.n, t.px += r.px, t.py += r.py, t.qx += r.qx, t.qy += r.qy;
+        t.pp += r.pp, t.pq += r.pq, t.cross += r.cross;
     }
-    if (!(m.pp > 0))
+    if (t.n < 3)
         return {};
-    const double a = m.pq / m.pp, c = m.cross / m.pp;
+    // The centred moments; the means back in the canvas' coordinates. (Vectors that are
+    // all zero give q = p, the same bits in every sum: a = 1, c = 0 and no shift exactly.)
+    const double cpx = t.px / t.n, cpy = t.py / t.n, cqx = t.qx / t.n, cqy = t.qy / t.n;
+    const double pp = t.pp - t.n * (cpx * cpx + cpy * cpy);
+    const double pq = t.pq - t.n * (cpx * cqx + cpy * cqy);
+    const double cross = t.cross - t.n * (cpx * cqy - cpy * cqx);
+    if (!(pp > 0))
+        return {};
+    const double a = pq / pp, c = cross / pp;
+    const double mpx = cpx + ox, mpy = cpy + oy, mqx = cqx + ox, mqy = cqy + oy;
     sim::Affine fit;
     fit.m[1] = a, fit.m[2] = -c, fit.m[4] = c, fit.m[5] = a;
     fit.m[0] = mqx - (a * mpx - c * mpy);
@@ -291,8 +286,6 @@ sim::Affine fit_camera(const Field& backward, const MaskPlane& fresh)
         const double allowed = 1.0 + 0.1 * std::sqrt(bx * bx + by * by);
         return ex * ex + ey * ey <= allowed * allowed;
     };
-    // (Vectors that are all zero fit the identity exactly: the sums of p and p + 0 are
-    // the same bits.)
     return fit_similarity(backward, close_to_first);
 }
 

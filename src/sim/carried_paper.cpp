@@ -50,13 +50,18 @@ double mean_of(const Plane& t)
     return sum / (double(t.width()) * t.height());
 }
 
-bool any_above_zero(const Plane& p)
+bool any_above(const Plane& p, float threshold)
 {
     for (int y = 0; y < p.height(); ++y)
         for (int x = 0; x < p.width(); ++x)
-            if (p.at(x, y) > 0.f)
+            if (p.at(x, y) > threshold)
                 return true;
     return false;
+}
+
+bool any_above_zero(const Plane& p)
+{
+    return any_above(p, 0.f);
 }
 
 /// The taps of one site: where its four neighbours are in the (periodic) textures
@@ -241,8 +246,10 @@ void stretch_row(const float* const rows_x[3], const float* const rows_y[3], int
 
 /// Where a frame's paper is stretched too far, fresh paper (the still world's) starts
 /// to fade in; where it is fading in, it goes on, and once it is all there it is the
-/// paper.
-void regenerate(State& st, const CarryRules& rules, Plane& stretch)
+/// paper. `was_fading`: some site was fading in before this frame (else the fresh
+/// paper's coordinates are stale, carry_coordinates, and become the paper's own when a
+/// first site starts to fade).
+void regenerate(State& st, const CarryRules& rules, Plane& stretch, bool was_fading)
 {
     Carried& c = *st.carried;
     const Affine& world = c.world;
@@ -261,6 +268,10 @@ void regenerate(State& st, const CarryRules& rules, Plane& stretch)
             const float* rows_y[3] = {c.paper_y.row(lo), c.paper_y.row(lo + 1), c.paper_y.row(lo + 2)};
             stretch_row(rows_x, rows_y, y - lo, stretch.row(y), w, scale);
         });
+    }
+    if (!was_fading && any_above(stretch, rules.stretch)) {
+        c.next_x = c.paper_x;
+        c.next_y = c.paper_y;
     }
     const float step = 1.f / float(std::max(rules.regenerate_frames, 1));
     parallel_for_index(size_t(h), [&](size_t yi) {
@@ -286,13 +297,14 @@ void regenerate(State& st, const CarryRules& rules, Plane& stretch)
 /// Each carried coordinate plane warped with the content; sites with nothing to carry
 /// (fresh), and those whose source lies past the canvas' last sites (where the ink is
 /// read from the edge, but coordinates read so would squeeze the paper), get the still
-/// world's paper.
-void carry_coordinates(Carried& c, const Sampler& s, std::vector<Plane>& scratch)
+/// world's paper. Returns whether some site is fading in.
+bool carry_coordinates(Carried& c, const Sampler& s, std::vector<Plane>& scratch)
 {
     const Affine& world = c.world;
-    // Where no fresh paper is fading in, the fade stays 0 (a warp of zeros) and the
-    // fresh paper's coordinates are the paper's own (each fade ends with paper = next,
-    // and both are carried alike): copies, not warps, until some site fades again.
+    // Where no fresh paper is fading in, the fade stays 0 (a warp of zeros) and the fresh
+    // paper's coordinates are read nowhere: they are left as they are (stale) until a
+    // site starts to fade, when they become the paper's own (regenerate): each fade
+    // ends with paper = next, and while some site fades both are carried alike.
     const bool fading = any_above_zero(c.fade);
     std::vector<Plane*> planes = {&c.paper_x, &c.paper_y};
     if (fading)
@@ -317,10 +329,7 @@ void carry_coordinates(Carried& c, const Sampler& s, std::vector<Plane>& scratch
                 for (int k = 0; k < coordinates; ++k)
                     planes[size_t(k)]->at(x, y) = float(k % 2 == 0 ? world.x(x, y) : world.y(x, y));
     });
-    if (!fading) {
-        c.next_x = c.paper_x;
-        c.next_y = c.paper_y;
-    }
+    return fading;
 }
 
 } // namespace
@@ -347,8 +356,7 @@ void carry_paper(State& st, const Carry& carry, const CarryRules& rules, const S
         });
         break;
     case PaperFollow::content:
-        carry_coordinates(c, s, scratch);
-        regenerate(st, rules, scratch[0]);
+        regenerate(st, rules, scratch[0], carry_coordinates(c, s, scratch));
         break;
     }
     sample_paper(c, c.source, {&st.grain, &st.alum, &st.pinning, &st.relief});
