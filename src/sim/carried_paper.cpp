@@ -50,13 +50,23 @@ double mean_of(const Plane& t)
     return sum / (double(t.width()) * t.height());
 }
 
+/// Whether one of a row's n values is above `threshold`.
+INKPLAY_VECTOR_CLONES
+bool row_above(const float* row, int n, float threshold)
+{
+    int above = 0;
+    for (int x = 0; x < n; ++x)
+        above |= int(row[x] > threshold);
+    return above != 0;
+}
+
+/// Whether some value of `p` is above `threshold` (rows in parallel, each without a
+/// branch a site: it vectorises; most calls find none and read every row anyway).
 bool any_above(const Plane& p, float threshold)
 {
-    for (int y = 0; y < p.height(); ++y)
-        for (int x = 0; x < p.width(); ++x)
-            if (p.at(x, y) > threshold)
-                return true;
-    return false;
+    std::vector<std::uint8_t> rows(size_t(p.height()), 0);
+    parallel_for_index(rows.size(), [&](size_t y) { rows[y] = row_above(p.row(int(y)), p.width(), threshold); });
+    return std::any_of(rows.begin(), rows.end(), [](std::uint8_t above) { return above != 0; });
 }
 
 bool any_above_zero(const Plane& p)
@@ -276,6 +286,8 @@ void regenerate(State& st, const CarryRules& rules, Plane& stretch, bool was_fad
     const float step = 1.f / float(std::max(rules.regenerate_frames, 1));
     parallel_for_index(size_t(h), [&](size_t yi) {
         const int y = int(yi);
+        if (!row_above(c.fade.row(y), w, 0.f) && !row_above(stretch.row(y), w, rules.stretch))
+            return; // (most rows: nothing fades, nothing starts to)
         for (int x = 0; x < w; ++x) {
             float& fade = c.fade.at(x, y);
             if (fade > 0.f) {
