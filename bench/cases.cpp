@@ -356,15 +356,20 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
         const double dx = (x - w / 2.0) / a, dy = (y - h / 2.0) / b;
         return dx * dx + dy * dy <= 1.0;
     });
-    const double step = time_per_step([&] { sim.step(); }, 3, quick ? 1 : 3);
     sim.mutable_state().carry_along();
     stroke.mutable_state().carry_along();
     const sim::FrameVectors before = moving_vectors(w, h, w * 0.4), now = moving_vectors(w, h, w * 0.4 + 12);
-    // As the CLI runs them: the carry found, then handed to the state (its vectors become
-    // the state's record of the motion); a copy of it, untimed, carries the stroke.
-    std::vector<double> finds, transports, partlies;
-    for (int r = 0; r <= (quick ? 3 : 5); ++r) { // (the first a warm-up)
+    // In rounds, as the CLI runs them: a fully wet step, the carry found, then handed to
+    // the state (its vectors become the state's record of the motion); a copy of it,
+    // untimed, carries the stroke. Each part is stated as the median of its ratios to
+    // the step of its own round (the VM's drift falls on both) and its median time.
+    std::vector<double> steps, finds, transports, partlies;
+    std::vector<double> find_steps, transport_steps, both_steps, partly_steps, partly_both_steps;
+    for (int r = 0; r <= (quick ? 3 : 9); ++r) { // (the first a warm-up)
         auto t0 = Clock::now();
+        sim.step();
+        const double step = seconds_since(t0);
+        t0 = Clock::now();
         std::optional<sim::Carry> carry = motion::carry_between(&before, now, 1.f);
         const double find = seconds_since(t0);
         sim::Carry copy = *carry;
@@ -373,16 +378,28 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
         const double transport = seconds_since(t0);
         t0 = Clock::now();
         sim::carry_state(stroke.mutable_state(), std::move(copy), sim::CarryRules{});
-        if (r > 0)
-            finds.push_back(find), transports.push_back(transport), partlies.push_back(seconds_since(t0));
+        const double partly = seconds_since(t0);
+        if (r == 0)
+            continue;
+        steps.push_back(step), finds.push_back(find), transports.push_back(transport), partlies.push_back(partly);
+        find_steps.push_back(find / step), transport_steps.push_back(transport / step);
+        both_steps.push_back((find + transport) / step), partly_steps.push_back(partly / step);
+        partly_both_steps.push_back((find + partly) / step);
     }
     const double find = median(finds), transport = median(transports), partly = median(partlies);
     std::vector<Result> results;
-    for (auto [what, t] : {std::pair{"vectors to carry", find}, {"carry the state and paper", transport},
-                           {"both", find + transport}, {"carry, wet over a tenth", partly},
-                           {"both, wet over a tenth", find + partly}}) {
-        Result r = make("follow", w, h, threads, t, 0);
-        r.note = OIIO::Strutil::fmt::format("  ({}: {:.1f} ms = {:.2f} fully wet steps)", what, 1e3 * t, t / step);
+    const struct {
+        const char* what;
+        double t, steps;
+    } parts[] = {{"vectors to carry", find, median(find_steps)},
+                 {"carry the state and paper", transport, median(transport_steps)},
+                 {"both", find + transport, median(both_steps)},
+                 {"carry, wet over a tenth", partly, median(partly_steps)},
+                 {"both, wet over a tenth", find + partly, median(partly_both_steps)}};
+    for (const auto& part : parts) {
+        Result r = make("follow", w, h, threads, part.t, 0);
+        r.note = OIIO::Strutil::fmt::format("  ({}: {:.1f} ms = {:.2f} fully wet steps; the step {:.1f} ms)", part.what,
+                                            1e3 * part.t, part.steps, 1e3 * median(steps));
         results.push_back(r);
     }
     return results;
