@@ -26,7 +26,8 @@ struct Carry {
     MaskPlane fresh; ///< 1 where that was hidden (or outside the frame): fresh paper, no ink
     Affine camera;   ///< the camera's part of the motion (screen now -> a frame ago)
     /// Where each site reads (dx, dy, fresh), when the vectors' check made it; else the
-    /// carry makes it.
+    /// carry makes it. (Made for dx, dy and fresh as they are: whoever changes them
+    /// drops it.)
     std::shared_ptr<const Sampler> sampler;
 };
 
