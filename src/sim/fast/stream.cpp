@@ -2,6 +2,7 @@
 #include "sim/stream_link.h"
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 namespace inkplay::sim::fast {
@@ -22,6 +23,46 @@ void link_anywhere(State& st, int x, int y, int i)
     a = pull(kappa_there, kappa_here, from_there, from_here);
 }
 
+/// Direction i's links of the sites [x0, x1) of row y, each partner x - e_i inside the
+/// canvas (sy = y - ey_i a row of it, x - ex_i a column).
+[[gnu::always_inline]] inline void stream_run(State& st, int y, int i, int x0, int x1)
+{
+    const int dx = d2q9::ex[i], sy = y - d2q9::ey[i];
+    float* there = st.f[i].row(sy) - dx; // f_i(x - e_i), indexed by x
+    float* here = st.f[d2q9::opposite[i]].row(y);
+    const float* kappa = st.kappa.row(y);
+    const float* kappa_s = st.kappa.row(sy) - dx;
+#pragma GCC ivdep
+    for (int x = x0; x < x1; ++x) {
+        const float from_there = there[x], from_here = here[x];
+        // The streamed f_i(x) goes where f_opp(x) was, the streamed f_opp(x - e_i)
+        // where f_i(x - e_i) was: the slots of a link are its own, so tiles never touch
+        // the same value.
+        here[x] = pull(kappa[x], kappa_s[x], from_here, from_there);
+        there[x] = pull(kappa_s[x], kappa[x], from_there, from_here);
+    }
+}
+
+/// The four owned links of the sites [x0, x1) of row y in one loop, every partner
+/// inside the canvas (y >= 1, 1 <= x0, x1 <= width - 1): each link reads and writes
+/// only its own two slots, so the links' order changes no bit (stream_run's values).
+template <int... K>
+[[gnu::always_inline]] inline void stream_all_links(State& st, int y, int x0, int x1, std::integer_sequence<int, K...>)
+{
+    constexpr int dir[] = {kOwnedDirections[K]...};
+    float* const there[] = {(st.f[dir[K]].row(y - d2q9::ey[dir[K]]) - d2q9::ex[dir[K]])...};
+    float* const here[] = {st.f[d2q9::opposite[dir[K]]].row(y)...};
+    const float* const kappa_s[] = {(st.kappa.row(y - d2q9::ey[dir[K]]) - d2q9::ex[dir[K]])...};
+    const float* kappa = st.kappa.row(y);
+#pragma GCC ivdep
+    for (int x = x0; x < x1; ++x) {
+        const float k = kappa[x];
+        const float from_there[] = {there[K][x]...}, from_here[] = {here[K][x]...}, ks[] = {kappa_s[K][x]...};
+        ((here[K][x] = pull(k, ks[K], from_here[K], from_there[K])), ...);
+        ((there[K][x] = pull(ks[K], k, from_there[K], from_here[K])), ...);
+    }
+}
+
 }  // namespace
 
 INKPLAY_VECTOR_CLONES
@@ -29,7 +70,12 @@ void stream_links(State& st, Tile tile)
 {
     const int width = st.width(), height = st.height();
     for (int y = tile.y0; y < tile.y1; ++y) {
-        const float* kappa = st.kappa.row(y);
+        // Where every owned link's partner is inside the canvas, all four in one loop.
+        const bool all_inside = !st.periodic && y >= 1 && y < height;
+        const int both0 = all_inside ? std::max(tile.x0, 1) : tile.x1;
+        const int both1 = all_inside ? std::max(both0, std::min(tile.x1, width - 1)) : tile.x1;
+        if (both0 < both1)
+            stream_all_links(st, y, both0, both1, std::make_integer_sequence<int, 4>());
         for (int i : kOwnedDirections) {
             const int dx = d2q9::ex[i], sy = y - d2q9::ey[i];
             // Sites whose link partner x - e_i is inside the canvas take the fast loop;
@@ -38,19 +84,9 @@ void stream_links(State& st, Tile tile)
             const bool row_inside = sy >= 0 && sy < height && !st.periodic;
             const int x0 = row_inside ? std::max(tile.x0, dx) : tile.x1;
             const int x1 = row_inside ? std::min(tile.x1, width + dx) : tile.x1;
-            if (x0 < x1) {
-                float* there = st.f[i].row(sy) - dx;  // f_i(x - e_i), indexed by x
-                float* here = st.f[d2q9::opposite[i]].row(y);
-                const float* kappa_s = st.kappa.row(sy) - dx;
-#pragma GCC ivdep
-                for (int x = x0; x < x1; ++x) {
-                    const float from_there = there[x], from_here = here[x];
-                    // The streamed f_i(x) goes where f_opp(x) was, the streamed
-                    // f_opp(x - e_i) where f_i(x - e_i) was: the slots of a link are
-                    // its own, so tiles never touch the same value.
-                    here[x] = pull(kappa[x], kappa_s[x], from_here, from_there);
-                    there[x] = pull(kappa_s[x], kappa[x], from_there, from_here);
-                }
+            if (x0 < x1) { // (less the sites done above)
+                stream_run(st, y, i, x0, std::min(x1, both0 < both1 ? both0 : x1));
+                stream_run(st, y, i, std::max(x0, both0 < both1 ? both1 : x1), x1);
             }
             const int fast_begin = x0 < x1 ? x0 : tile.x1, fast_end = x0 < x1 ? x1 : tile.x1;
             for (int x = tile.x0; x < fast_begin; ++x)
