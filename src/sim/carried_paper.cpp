@@ -134,6 +134,8 @@ void sample_row(const float* const texture[4], std::int32_t stride, int tw, int 
                     ++end;
                 const std::int32_t base = ia[j] - j;
                 const float *a0 = t0 + base, *a1 = t1 + base, *a2 = t2 + base, *a3 = t3 + base;
+                for (const float* t : {a0, a1, a2, a3})
+                    prefetch_two_rows_below(t, j, end, stride);
 #pragma GCC ivdep
                 for (int k = j; k < end; ++k) {
                     o0[k] = bilinear(a0[k], a0[k + 1], a0[k + stride], a0[k + stride + 1], f[k], g[k]);

@@ -138,9 +138,11 @@ void Sampler::find_runs(const std::vector<std::uint8_t>* redo)
 
 namespace {
 
-INKPLAY_VECTOR_CLONES
-void warp_row(const float* src, float* out, const std::int32_t* at, const float* fx, const float* fy,
-              const std::uint8_t* next, int width, std::int32_t stride, float fresh_value)
+// The kernels of one row of a warp, inlined into warp_job_row (each of its versions).
+
+[[gnu::always_inline]] inline void warp_row(const float* src, float* out, const std::int32_t* at, const float* fx,
+                                            const float* fy, const std::uint8_t* next, int width, std::int32_t stride,
+                                            float fresh_value)
 {
 #pragma GCC ivdep
     for (int x = 0; x < width; ++x) {
@@ -153,44 +155,10 @@ void warp_row(const float* src, float* out, const std::int32_t* at, const float*
     }
 }
 
-/// A contiguous run: site x reads src[x + base], its right neighbour and the two below.
-INKPLAY_VECTOR_CLONES
-void warp_run(const float* src, float* out, const float* fx, const float* fy, int x0, int x1, std::int32_t stride)
-{
-#pragma GCC ivdep
-    for (int x = x0; x < x1; ++x) {
-        const float a = src[x], b = src[x + 1], c = src[x + stride], d = src[x + stride + 1];
-        const float top = a + fx[x] * (b - a), bottom = c + fx[x] * (d - c);
-        out[x] = top + fy[x] * (bottom - top);
-    }
-}
-
-INKPLAY_VECTOR_CLONES
-void warp_amount_run(const float* src, const float* water, float* out, const float* water_after, const float* fx,
-                     const float* fy, int x0, int x1, std::int32_t stride)
-{
-#pragma GCC ivdep
-    for (int x = x0; x < x1; ++x) {
-        const float a = src[x] * water[x], b = src[x + 1] * water[x + 1];
-        const float c = src[x + stride] * water[x + stride], d = src[x + stride + 1] * water[x + stride + 1];
-        const float top = a + fx[x] * (b - a), bottom = c + fx[x] * (d - c);
-        const float amount = top + fy[x] * (bottom - top);
-        out[x] = !(water_after[x] > 0.f) ? 0.f : amount / water_after[x];
-    }
-}
-
-} // namespace
-
-void warp(const Plane& src, Plane& dst, const Sampler& s, float fresh_value)
-{
-    warp({WarpJob{&src, &dst, fresh_value}}, s);
-}
-
-namespace {
-
-INKPLAY_VECTOR_CLONES
-void warp_amount_row(const float* src, const float* water, float* out, const float* water_after, const std::int32_t* at,
-                     const float* fx, const float* fy, const std::uint8_t* next, int width, std::int32_t stride)
+[[gnu::always_inline]] inline void warp_amount_row(const float* src, const float* water, float* out,
+                                                   const float* water_after, const std::int32_t* at, const float* fx,
+                                                   const float* fy, const std::uint8_t* next, int width,
+                                                   std::int32_t stride)
 {
 #pragma GCC ivdep
     for (int x = 0; x < width; ++x) {
@@ -204,7 +172,113 @@ void warp_amount_row(const float* src, const float* water, float* out, const flo
     }
 }
 
+/// Sites a run computes as one vector (AVX-512's width, two of AVX2's). A run's last
+/// sites are the vector that ends at the run's end, overlapping the one before (those
+/// sites computed twice, to the same values), not a tail one by one: a turning or
+/// zooming camera's rows break into runs ~150 sites long, and their tails had cost
+/// more than their vectors.
+constexpr int kRunVector = 16;
+
+/// A run [x0, x1) in whole vectors: [x0, end), then the last vector [tail, x1) (tail =
+/// end where there is no rest; a run shorter than a vector is all tail).
+struct RunVectors {
+    int end, tail;
+};
+[[gnu::always_inline]] inline RunVectors run_vectors(int x0, int x1)
+{
+    if (x1 - x0 < kRunVector)
+        return {x0, x0};
+    const int end = x0 + (x1 - x0) / kRunVector * kRunVector;
+    return {end, end < x1 ? x1 - kRunVector : end};
+}
+
+[[gnu::always_inline]] inline float warp_site(const float* src, const float* fx, const float* fy, int x,
+                                              std::int32_t stride)
+{
+    const float a = src[x], b = src[x + 1], c = src[x + stride], d = src[x + stride + 1];
+    const float top = a + fx[x] * (b - a), bottom = c + fx[x] * (d - c);
+    return top + fy[x] * (bottom - top);
+}
+
+/// A contiguous run: site x reads src[x + base], its right neighbour and the two below.
+[[gnu::always_inline]] inline void warp_run(const float* src, float* out, const float* fx, const float* fy, int x0,
+                                            int x1, std::int32_t stride)
+{
+    prefetch_two_rows_below(src, x0, x1, stride);
+    const RunVectors v = run_vectors(x0, x1);
+#pragma GCC ivdep
+    for (int x = x0; x < v.end; ++x)
+        out[x] = warp_site(src, fx, fy, x, stride);
+#pragma GCC ivdep
+    for (int x = v.tail; x < x1; ++x)
+        out[x] = warp_site(src, fx, fy, x, stride);
+}
+
+[[gnu::always_inline]] inline float warp_amount_site(const float* src, const float* water, const float* water_after,
+                                                     const float* fx, const float* fy, int x, std::int32_t stride)
+{
+    const float a = src[x] * water[x], b = src[x + 1] * water[x + 1];
+    const float c = src[x + stride] * water[x + stride], d = src[x + stride + 1] * water[x + stride + 1];
+    const float top = a + fx[x] * (b - a), bottom = c + fx[x] * (d - c);
+    const float amount = top + fy[x] * (bottom - top);
+    return !(water_after[x] > 0.f) ? 0.f : amount / water_after[x];
+}
+
+[[gnu::always_inline]] inline void warp_amount_run(const float* src, const float* water, float* out,
+                                                   const float* water_after, const float* fx, const float* fy, int x0,
+                                                   int x1, std::int32_t stride)
+{
+    prefetch_two_rows_below(src, x0, x1, stride);
+    prefetch_two_rows_below(water, x0, x1, stride);
+    const RunVectors v = run_vectors(x0, x1);
+#pragma GCC ivdep
+    for (int x = x0; x < v.end; ++x)
+        out[x] = warp_amount_site(src, water, water_after, fx, fy, x, stride);
+#pragma GCC ivdep
+    for (int x = v.tail; x < x1; ++x)
+        out[x] = warp_amount_site(src, water, water_after, fx, fy, x, stride);
+}
+
+/// Row y of one job's warp: one function for all its runs (a call each had cost as much
+/// as a short run's vectors).
+INKPLAY_VECTOR_CLONES
+void warp_job_row(const WarpJob& job, const Sampler& s, int y, bool dry)
+{
+    float* out = job.dst->row(y);
+    if (dry && job.zero_where_dry) {
+        std::fill(out, out + s.width(), 0.f);
+        return;
+    }
+    const float *fx = s.fx.row(y), *fy = s.fy.row(y);
+    const std::int32_t* at = s.at.row(y);
+    const std::uint8_t* next = s.next.row(y);
+    const auto stride = std::int32_t(job.src->stride());
+    for (std::uint32_t r = s.row_runs[size_t(y)]; r < s.row_runs[size_t(y) + 1]; ++r) {
+        const Sampler::Run& run = s.runs[r];
+        const int n = run.x1 - run.x0;
+        if (run.contiguous && !job.water)
+            warp_run(job.src->row(0) + run.base, out, fx, fy, run.x0, run.x1, stride);
+        else if (run.contiguous)
+            warp_amount_run(job.src->row(0) + run.base, job.water->row(0) + run.base, out, job.water_after->row(y),
+                            fx, fy, run.x0, run.x1, stride);
+        else if (job.water)
+            warp_amount_row(job.src->row(0), job.water->row(0), out + run.x0, job.water_after->row(y) + run.x0,
+                            at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, n, stride);
+        else
+            warp_row(job.src->row(0), out + run.x0, at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, n, stride,
+                     job.fresh_value);
+    }
+}
+
+/// Rows a task warps plane by plane (each plane's rows one stretch of memory).
+constexpr int kWarpBand = 16;
+
 } // namespace
+
+void warp(const Plane& src, Plane& dst, const Sampler& s, float fresh_value)
+{
+    warp({WarpJob{&src, &dst, fresh_value}}, s);
+}
 
 std::vector<std::uint8_t> sources_wet(const Sampler& s, const std::vector<std::uint8_t>& wet)
 {
@@ -222,35 +296,12 @@ std::vector<std::uint8_t> sources_wet(const Sampler& s, const std::vector<std::u
 
 void warp(const std::vector<WarpJob>& jobs, const Sampler& s, const std::vector<std::uint8_t>* reads_water)
 {
-    parallel_for_index(size_t(s.height()), [&](size_t yi) {
-        const int y = int(yi);
-        const float *fx = s.fx.row(y), *fy = s.fy.row(y);
-        const std::int32_t* at = s.at.row(y);
-        const std::uint8_t* next = s.next.row(y);
-        const bool dry = reads_water && !(*reads_water)[yi];
-        for (const WarpJob& job : jobs) {
-            const auto stride = std::int32_t(job.src->stride());
-            float* out = job.dst->row(y);
-            if (dry && job.zero_where_dry) {
-                std::fill(out, out + s.width(), 0.f);
-                continue;
-            }
-            for (std::uint32_t r = s.row_runs[yi]; r < s.row_runs[yi + 1]; ++r) {
-                const Sampler::Run& run = s.runs[r];
-                const int n = run.x1 - run.x0;
-                if (run.contiguous && !job.water)
-                    warp_run(job.src->row(0) + run.base, out, fx, fy, run.x0, run.x1, stride);
-                else if (run.contiguous)
-                    warp_amount_run(job.src->row(0) + run.base, job.water->row(0) + run.base, out,
-                                    job.water_after->row(y), fx, fy, run.x0, run.x1, stride);
-                else if (job.water)
-                    warp_amount_row(job.src->row(0), job.water->row(0), out + run.x0, job.water_after->row(y) + run.x0,
-                                    at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, n, stride);
-                else
-                    warp_row(job.src->row(0), out + run.x0, at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, n,
-                             stride, job.fresh_value);
-            }
-        }
+    const int h = s.height();
+    parallel_for_index(size_t((h + kWarpBand - 1) / kWarpBand), [&](size_t band) {
+        const int y0 = int(band) * kWarpBand, y1 = std::min(h, y0 + kWarpBand);
+        for (const WarpJob& job : jobs)
+            for (int y = y0; y < y1; ++y)
+                warp_job_row(job, s, y, reads_water && !(*reads_water)[size_t(y)]);
     });
 }
 

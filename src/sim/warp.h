@@ -60,6 +60,21 @@ class Sampler {
     std::int32_t m_stride = 0; ///< the sampled planes' row stride, in values
 };
 
+/// Asks for the row two below `src`'s sites x0 .. x1, a cache line at a time: the
+/// source row that a backward warp's next row reads and this one does not (a smooth
+/// motion's next row reads one row further down). The hardware's prefetch does not
+/// follow such reads from row to row: without this each plane's warp waited on memory
+/// for a third of its time (docs/performance.md, "Moving shots"). Addresses as
+/// integers: past a plane's last row it is a prefetch of nothing, not a pointer out of
+/// bounds.
+[[gnu::always_inline]] inline void prefetch_two_rows_below(const float* src, int x0, int x1, std::int32_t stride)
+{
+    constexpr int kLine = 64 / sizeof(float);
+    const std::uintptr_t below = reinterpret_cast<std::uintptr_t>(src) + 2 * std::uintptr_t(stride) * sizeof(float);
+    for (int x = x0; x < x1; x += kLine)
+        __builtin_prefetch(reinterpret_cast<const void*>(below + std::uintptr_t(x) * sizeof(float)));
+}
+
 /// dst(x, y) = src at the sampler's position, or `fresh_value`.
 void warp(const Plane& src, Plane& dst, const Sampler& s, float fresh_value);
 

@@ -9,7 +9,9 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <set>
 
 using namespace inkplay;
 using namespace inkplay::test;
@@ -79,6 +81,59 @@ TEST_CASE("a_zero_offset_warp_gives_every_value_back_bit_for_bit")
     image::Plane dst(37, 23);
     sim::warp(src, dst, s, -1.f);
     CHECK(same_bits(src, dst));
+}
+
+TEST_CASE("a_turning_zooming_warp_gives_at_every_site_the_bilinear_value_of_its_own_taps")
+{
+    // A camera turning and zooming: rows break into runs of every length (the vector
+    // runs, their overlapping last vectors, runs shorter than a vector, gathered sites),
+    // and each site must still get exactly the bilinear mix of the four values its
+    // sampler names, as a + f (b - a), for a plane and for an amount per unit of water.
+    const int w = 203, h = 61;
+    sim::Plane dx(w, h), dy(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float cx = x - w / 2.f, cy = y - h / 2.f;
+            dx.at(x, y) = 1.031f * (0.998f * cx - 0.061f * cy) - cx - 2.3f;
+            dy.at(x, y) = 1.031f * (0.061f * cx + 0.998f * cy) - cy + 0.4f;
+        }
+    const sim::Sampler s(dx, dy, image::MaskPlane());
+    std::set<int> lengths;
+    for (const sim::Sampler::Run& run : s.runs)
+        lengths.insert(run.contiguous ? run.x1 - run.x0 : -1);
+    REQUIRE(lengths.count(-1) == 1); // some gathered
+    REQUIRE(std::count_if(lengths.begin(), lengths.end(), [](int n) { return n > 16 && n % 16 != 0; }) > 3);
+    REQUIRE(std::count_if(lengths.begin(), lengths.end(), [](int n) { return n > 0 && n < 16; }) > 3);
+    const image::Plane src = ramp_plane(w, h), water = ramp_plane(w, h), water_after = ramp_plane(w, h);
+    image::Plane plain(w, h), amount(w, h);
+    sim::warp({sim::WarpJob{&src, &plain, -3.f}, sim::WarpJob{&src, &amount, 0.f, &water, &water_after}}, s);
+    auto value = [&](int x, int y, bool per_water) {
+        const std::int32_t i = s.at.at(x, y);
+        const int right = s.next.at(x, y) & 1, down = (s.next.at(x, y) >> 1) & 1;
+        auto v = [&](int dx_, int dy_) {
+            const int sx = i % int(src.stride()) + dx_, sy = i / int(src.stride()) + dy_;
+            return per_water ? src.at(sx, sy) * water.at(sx, sy) : src.at(sx, sy);
+        };
+        const float a = v(0, 0), b = v(right, 0), c = v(0, down), d = v(right, down);
+        const float fx = s.fx.at(x, y), fy = s.fy.at(x, y);
+        const float top = a + fx * (b - a), bottom = c + fx * (d - c);
+        return top + fy * (bottom - top);
+    };
+    int wrong = 0, read = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (s.at.at(x, y) < 0) {
+                wrong += plain.at(x, y) != -3.f;
+                continue;
+            }
+            ++read;
+            const float expected_amount = value(x, y, true) / water_after.at(x, y);
+            const float p = value(x, y, false);
+            wrong += std::memcmp(&plain.at(x, y), &p, sizeof(float)) != 0;
+            wrong += std::memcmp(&amount.at(x, y), &expected_amount, sizeof(float)) != 0;
+        }
+    CHECK(read > w * h / 2);
+    CHECK(wrong == 0);
 }
 
 TEST_CASE("an_integer_translation_moves_each_value_by_that_many_sites_and_the_way_in_is_fresh")
