@@ -55,6 +55,40 @@ double time_per_step(const std::function<void()>& step, int reps, int per_rep)
     return median(times);
 }
 
+/// Steps timed in turns, `per_round` calls of each a round (a first round a warm-up):
+/// each one's seconds per call, round by round, and its ratio to the first step's in
+/// the same round (the machine's drift falls on all of them alike).
+struct InTurns {
+    std::vector<std::vector<double>> times, ratios;
+};
+InTurns in_turns(const std::vector<std::function<void()>>& steps, int rounds, int per_round)
+{
+    InTurns t{std::vector<std::vector<double>>(steps.size()), std::vector<std::vector<double>>(steps.size())};
+    for (int round = -1; round < rounds; ++round) {
+        std::vector<double> now;
+        for (const auto& step : steps) {
+            const auto t0 = Clock::now();
+            for (int i = 0; i < per_round; ++i)
+                step();
+            now.push_back(seconds_since(t0) / per_round);
+        }
+        if (round < 0)
+            continue;
+        for (size_t i = 0; i < steps.size(); ++i) {
+            t.times[i].push_back(now[i]);
+            t.ratios[i].push_back(now[i] / now[0]);
+        }
+    }
+    return t;
+}
+
+/// The lower quartile, the median and the upper quartile.
+std::array<double, 3> quartiles(std::vector<double> v)
+{
+    std::sort(v.begin(), v.end());
+    return {v[v.size() / 4], v[v.size() / 2], v[(3 * v.size()) / 4]};
+}
+
 sim::InkParams bench_params()
 {
     sim::InkParams p = app::ink_params(config::ParamSet());
@@ -133,10 +167,17 @@ Result stroke_case(int w, int h, int threads, bool quick)
     return tiled(r);
 }
 
+/// A case's step with what it steps kept alive (to be timed in turns with another), and
+/// the bytes a site it moves.
+struct Stepper {
+    std::function<void()> step;
+    double bytes = 0;
+};
+
 /// The anchor (anchor_lbm.h) on the fully wet state's lattice and paper: first its two
 /// versions compared bit for bit on a small canvas (the bench stops if they differ),
-/// then the fused one timed.
-Result anchor_case(int w, int h, int threads, bool quick)
+/// then the fused one's step.
+Stepper anchor_stepper(int w, int h, bool quick)
 {
     auto state_of = [](const sim::Simulation& sim) {
         const sim::State& st = sim.state();
@@ -163,76 +204,45 @@ Result anchor_case(int w, int h, int threads, bool quick)
         if (!differs.empty())
             throw std::runtime_error("the anchor's fused sweep is not its plain version: " + differs);
     }
-    sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
-    AnchorState a = state_of(sim), b = a;
-    const int band = 16;
-    const double t = time_per_step(
-        [&] {
-            fused_step(a, b, p, band);
-            std::swap(a.f, b.f), std::swap(a.rho, b.rho), std::swap(a.ux, b.ux), std::swap(a.uy, b.uy);
-        },
-        quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
+    struct Both {
+        AnchorState a, b;
+    };
+    auto both = std::make_shared<Both>();
+    both->a = state_of(wet_simulation(w, h, [](int, int) { return true; }));
+    both->b = both->a;
     // Read: f, kappa, relief, the starting rho; written: f, rho, ux, uy.
-    Result r = make("anchor", w, h, threads, t, (9 + 3 + 9 + 3) * 4.0);
-    r.note = OIIO::Strutil::fmt::format("  (fused sweep, bands of {} rows, the same bits as its plain version; a first "
-                                        "anchor: no prefetch, no streaming stores)",
-                                        band);
-    return r;
+    return {[both, p] {
+                constexpr int band = 16;
+                AnchorState &a = both->a, &b = both->b;
+                fused_step(a, b, p, band);
+                std::swap(a.f, b.f), std::swap(a.rho, b.rho), std::swap(a.ux, b.ux), std::swap(a.uy, b.uy);
+            },
+            (9 + 3 + 9 + 3) * 4.0};
 }
 
-Result lbm_case(int w, int h, int threads, bool quick)
+/// Plain LBM: collision, streaming (no blocking) and the macroscopic update alone, as
+/// the fast path runs them (or the plain phases, --reference).
+Stepper lbm_stepper(int w, int h)
 {
-    // Plain LBM: collision, streaming (no blocking) and the macroscopic update alone.
-    sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
-    sim::State& st = sim.mutable_state();
+    struct Lbm {
+        sim::Simulation sim;
+        sim::Scratch scratch; // the plain pull's second lattice
+        std::vector<sim::fast::TileRow> bands;
+    };
+    auto lbm = std::make_shared<Lbm>(Lbm{wet_simulation(w, h, [](int, int) { return true; }), {}, {}});
+    sim::State& st = lbm->sim.mutable_state();
     st.kappa.fill(0.f);
     st.pinned.fill(0);
-    sim::Scratch scratch;  // the plain pull's second lattice
     if (g_reference)
-        scratch.need_lattice(w, h);
-    const sim::InkParams p = sim.params();
-    auto rows = [&](auto&& phase) {  // bands of 16 rows, as the tile scheduler cuts them
-        tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& r) {
-            sim::TileBooks books;
-            phase(sim::Tile{0, w, r.begin(), r.end()}, books);
-        });
-    };
+        lbm->scratch.need_lattice(w, h);
     // The fast path's passes must see the same bands: fixed ones, whole rows of 16.
-    std::vector<sim::fast::TileRow> bands;
     for (int y = 0; y < h; y += 16) {
         sim::fast::TileRow band;
         band.ty = y / 16;
         band.tiles = {sim::Tile{0, w, y, std::min(h, y + 16)}};
         band.index = {0};
-        bands.push_back(band);
+        lbm->bands.push_back(band);
     }
-    auto for_each_band = [&](auto&& phase) {
-        tbb::parallel_for(size_t(0), bands.size(), [&](size_t b) {
-            sim::TileBooks books;
-            phase(bands[b], books);
-        });
-    };
-    const double t = time_per_step([&] {
-        if (g_reference) {  // the plain phases, one pass each
-            rows([&](sim::Tile t, sim::TileBooks&) { sim::collide(st, p, t); });
-            rows([&](sim::Tile t, sim::TileBooks&) { sim::stream(st, p, scratch, t); });
-            std::swap(st.f, scratch.f);
-            rows([&](sim::Tile t, sim::TileBooks& b) { sim::macroscopic(st, p, t, b); });
-        } else {  // as the fast path runs them: one sweep per band, its last row apart
-            for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks&) {
-                sim::fast::collide(st, p, sim::fast::last_row(band.tiles[0]));
-            });
-            const auto lattice = sim::fast::streamed_lattice(st);
-            for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
-                sim::fast::stream_band(st, p, lattice, st.rho_prev, band, &b, false);
-            });
-            for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
-                sim::fast::macroscopic(st, lattice, st.rho_prev, p, sim::fast::last_row(band.tiles[0]), b);
-            });
-            sim::fast::rename_streamed_planes(st);
-            std::swap(st.rho, st.rho_prev);
-        }
-    }, quick ? 3 : 5, quick ? 2 : std::max(2, int(2e7 / (w * h))));
     double bytes = 0;
     for (const auto& phase : sim::step_traffic({}, false))
         if (g_reference && (phase.phase == "collide" || phase.phase == "stream" || phase.phase == "macroscopic"))
@@ -245,7 +255,79 @@ Result lbm_case(int w, int h, int threads, bool quick)
         bytes += (f + 2 * q * f) / band;                  // the bands' last rows collided apart
         bytes += (q * f + q * f + 2 * 3 * f) / band;      // and their macroscopic update
     }
-    return make("lbm", w, h, threads, t, bytes);
+    return {[lbm, w, h] {
+                sim::State& st = lbm->sim.mutable_state();
+                const sim::InkParams& p = lbm->sim.params();
+                auto rows = [&](auto&& phase) {  // bands of 16 rows, as the tile scheduler cuts them
+                    tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& r) {
+                        sim::TileBooks books;
+                        phase(sim::Tile{0, w, r.begin(), r.end()}, books);
+                    });
+                };
+                auto for_each_band = [&](auto&& phase) {
+                    tbb::parallel_for(size_t(0), lbm->bands.size(), [&](size_t b) {
+                        sim::TileBooks books;
+                        phase(lbm->bands[b], books);
+                    });
+                };
+                if (g_reference) {  // the plain phases, one pass each
+                    rows([&](sim::Tile t, sim::TileBooks&) { sim::collide(st, p, t); });
+                    rows([&](sim::Tile t, sim::TileBooks&) { sim::stream(st, p, lbm->scratch, t); });
+                    std::swap(st.f, lbm->scratch.f);
+                    rows([&](sim::Tile t, sim::TileBooks& b) { sim::macroscopic(st, p, t, b); });
+                } else {  // as the fast path runs them: one sweep per band, its last row apart
+                    for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks&) {
+                        sim::fast::collide(st, p, sim::fast::last_row(band.tiles[0]));
+                    });
+                    const auto lattice = sim::fast::streamed_lattice(st);
+                    for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
+                        sim::fast::stream_band(st, p, lattice, st.rho_prev, band, &b, false);
+                    });
+                    for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
+                        sim::fast::macroscopic(st, lattice, st.rho_prev, p, sim::fast::last_row(band.tiles[0]), b);
+                    });
+                    sim::fast::rename_streamed_planes(st);
+                    std::swap(st.rho, st.rho_prev);
+                }
+            },
+            bytes};
+}
+
+/// The `lbm` case and the anchor at w x h, timed in turns (a step of each a round, or
+/// enough steps for ~20 million site updates on a small canvas): the lbm case's ratio
+/// to the anchor is the median of the rounds' ratios, with its quartiles.
+std::vector<Result> lbm_cases(int w, int h, int threads, bool quick)
+{
+    const Stepper anchor = anchor_stepper(w, h, quick), lbm = lbm_stepper(w, h);
+    const int per_round = quick ? 1 : std::max(1, int(2e7 / (double(w) * h)));
+    const InTurns t = in_turns({anchor.step, lbm.step}, quick ? 3 : 24, per_round);
+    const auto ratio = quartiles(t.ratios[1]);
+    Result l = make("lbm", w, h, threads, median(t.times[1]), lbm.bytes);
+    // (the ratio of rates: the anchor's time over the lbm case's)
+    l.note = OIIO::Strutil::fmt::format("  ({:.2f} of the anchor, quartiles {:.2f}-{:.2f}, {} rounds in turns)",
+                                        1 / ratio[1], 1 / ratio[2], 1 / ratio[0], t.ratios[1].size());
+    Result a = make("anchor", w, h, threads, median(t.times[0]), anchor.bytes);
+    a.note = "  (fused sweep, bands of 16 rows, the same bits as its plain version; a first anchor: no prefetch, no "
+             "streaming stores)";
+    return {l, a};
+}
+
+/// #12's second measure: the full step at HD against the anchor's rate at 4K, timed in
+/// turns (a step of the anchor, then four of the HD step: about the same time): the
+/// median of the rounds' ratios of rates, with its quartiles.
+std::string full_against_anchor(bool quick)
+{
+    const int w = quick ? 192 : 1920, h = quick ? 108 : 1080, aw = quick ? 384 : 3840, ah = quick ? 216 : 2160;
+    const Stepper anchor = anchor_stepper(aw, ah, quick);
+    sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
+    const InTurns t = in_turns({anchor.step, [&] { sim.step(); }}, quick ? 3 : 24, 4);
+    std::vector<double> rates;  // (the full step's sites a second over the anchor's)
+    for (double r : t.ratios[1])
+        rates.push_back(double(w) * h / (double(aw) * ah) / r);
+    const auto q = quartiles(rates);
+    return OIIO::Strutil::fmt::format("  ({:.2f} of the anchor's rate at {}x{}, quartiles {:.2f}-{:.2f}, {} rounds in "
+                                      "turns)",
+                                      q[1], aw, ah, q[0], q[2], rates.size());
 }
 
 /// The CLI on an EXR sequence, with and without writing the output.
@@ -436,19 +518,12 @@ std::vector<Result> pigment_cases(int w, int h, int threads, bool quick)
         }
         sims.push_back(wet_simulation(w, h, [](int, int) { return true; }, p, c.channels()));
     }
-    for (int round = 0; round < (quick ? 2 : 24); ++round) {
-        for (size_t i = 0; i < cases.size(); ++i) {
-            const auto t0 = Clock::now();
-            sims[i].step();
-            cases[i].times.push_back(seconds_since(t0));
-        }
-        for (Case& c : cases)
-            c.ratios.push_back(c.times.back() / cases[0].times.back());
-    }
-    auto quartiles = [](std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        return std::array<double, 3>{v[v.size() / 4], v[v.size() / 2], v[(3 * v.size()) / 4]};
-    };
+    std::vector<std::function<void()>> steps;
+    for (sim::Simulation& sim : sims)
+        steps.push_back([&sim] { sim.step(); });
+    const InTurns t = in_turns(steps, quick ? 2 : 24, 1);
+    for (size_t i = 0; i < cases.size(); ++i)
+        cases[i].times = t.times[i], cases[i].ratios = t.ratios[i];
     std::vector<Result> results;
     for (size_t i = 0; i < cases.size(); ++i) {
         if (i == 1)
@@ -540,8 +615,11 @@ std::vector<Result> run_cases(int threads, const Options& options, const std::st
         quick ? std::vector<std::pair<int, int>>{{72, 58}, {192, 108}}
               : std::vector<std::pair<int, int>>{{720, 576}, {1920, 1080}, {3840, 2160}};
     if (wanted("full")) {
-        for (auto [w, h] : sizes)
+        for (auto [w, h] : sizes) {
             results.push_back(full_case(w, h, threads, quick));
+            if (w == (quick ? 192 : 1920))
+                results.back().note += full_against_anchor(quick);
+        }
         if (!quick)
             results.push_back(in_cache(full_case(256, 256, threads, quick)));
     }
@@ -550,20 +628,15 @@ std::vector<Result> run_cases(int threads, const Options& options, const std::st
         results.push_back(stroke_case(sw, sh, threads, quick));
     if (wanted("lbm")) {
         const int lw = quick ? 192 : 3840, lh = quick ? 108 : 2160;
-        Result lbm = lbm_case(lw, lh, threads, quick);
-        const Result anchor = anchor_case(lw, lh, threads, quick);
-        lbm.note += OIIO::Strutil::fmt::format("  ({:.2f} of the anchor)", lbm.mlups / anchor.mlups);
-        results.push_back(lbm);
-        results.push_back(anchor);
+        for (const Result& r : lbm_cases(lw, lh, threads, quick))
+            results.push_back(r);
         if (!quick) {
-            Result cached = in_cache(lbm_case(256, 256, threads, quick));
-            const Result cached_anchor = anchor_case(256, 256, threads, quick);
-            cached.note +=
-                OIIO::Strutil::fmt::format("  ({:.2f} of the anchor in cache)", cached.mlups / cached_anchor.mlups);
-            results.push_back(cached);
-            Result anchor_in_cache = cached_anchor;
-            anchor_in_cache.note = "  (in cache)";
-            results.push_back(anchor_in_cache);
+            std::vector<Result> cached = lbm_cases(256, 256, threads, quick);
+            const std::string ratio = cached[0].note;
+            cached[0] = in_cache(cached[0]);
+            cached[0].note += ratio;
+            cached[1].note = "  (in cache)";
+            results.insert(results.end(), cached.begin(), cached.end());
         }
     }
     if (wanted("paper"))
