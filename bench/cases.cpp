@@ -307,8 +307,8 @@ std::vector<Result> lbm_cases(int w, int h, int threads, bool quick)
     l.note = OIIO::Strutil::fmt::format("  ({:.2f} of the anchor, quartiles {:.2f}-{:.2f}, {} rounds in turns)",
                                         1 / ratio[1], 1 / ratio[2], 1 / ratio[0], t.ratios[1].size());
     Result a = make("anchor", w, h, threads, median(t.times[0]), anchor.bytes);
-    a.note = "  (fused sweep, bands of 16 rows, the same bits as its plain version; a first anchor: no prefetch, no "
-             "streaming stores)";
+    a.note = "  (fused sweep, bands of 16 rows, the same bits as its plain version; no software prefetch (nothing on "
+             "the machines measured), no streaming stores)";
     return {l, a};
 }
 

@@ -38,8 +38,7 @@ Field sample_at_sources(const Field& field, const sim::Sampler& s)
 {
     Field out{Plane(field.dx.width(), field.dx.height(), Plane::Uninitialized{}),
               Plane(field.dx.width(), field.dx.height(), Plane::Uninitialized{})};
-    sim::warp(field.dx, out.dx, s, NAN);
-    sim::warp(field.dy, out.dy, s, NAN);
+    sim::warp({sim::WarpJob{&field.dx, &out.dx, NAN}, sim::WarpJob{&field.dy, &out.dy, NAN}}, s); // (one pass)
     return out;
 }
 
