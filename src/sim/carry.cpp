@@ -120,18 +120,28 @@ void carry_state(State& st, Carry&& carry, const CarryRules& rules)
     jobs.clear();
     for (Plane& f : st.f)
         jobs.push_back({&f, {&f, nullptr, 0.f, nullptr, nullptr, zero_where_dry}});
-    for (Plane* p : {&st.ux, &st.uy, &st.rho_prev, &st.evaporated})
+    for (Plane* p : {&st.ux, &st.uy, &st.rho_prev})
         jobs.push_back({p, {p, nullptr, 0.f, nullptr, nullptr, zero_where_dry}});
-    for (Plane* p : {&st.h, &c.coverage})
-        jobs.push_back({p, {p, nullptr}});
     jobs.push_back({&st.rho_trim, {&st.rho_trim, nullptr, kNeverWet}});
+    // The planes that are 0 where nothing was put or nothing happens (the ink fixed where
+    // none was, the coverage off the objects, a palette's dried washes and their marks,
+    // the evaporation away from drying water): rows that read only their zeros are 0,
+    // not warped.
+    std::vector<Plane*> sparse = {&st.evaporated, &st.h, &c.coverage};
     for (std::vector<Plane>* layer : {&st.px, &st.under})
         for (Plane& p : *layer)
-            jobs.push_back({&p, {&p, nullptr}});
+            sparse.push_back(&p);
     // A palette's marks of dried washes go with them (a site that reads any part of a
     // dried one is marked: water coming back there folds its wash under).
     if (!st.under.empty())
-        jobs.push_back({&st.dried, {&st.dried, nullptr}});
+        sparse.push_back(&st.dried);
+    std::vector<std::vector<std::uint8_t>> reads_nonzero(sparse.size());
+    for (size_t i = 0; i < sparse.size(); ++i) {
+        reads_nonzero[i] = sources_wet(s, nonzero_rows(*sparse[i]));
+        WarpJob job{sparse[i], nullptr};
+        job.reads_nonzero = &reads_nonzero[i];
+        jobs.push_back({sparse[i], job});
+    }
     warp_in_place(std::move(jobs), s, scratch, reads_water); // (six at a time now: the water planes are free)
     carry_paper(st, carry, rules, s, scratch);
 }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace inkplay::sim {
@@ -245,7 +246,7 @@ INKPLAY_VECTOR_CLONES
 void warp_job_row(const WarpJob& job, const Sampler& s, int y, bool dry)
 {
     float* out = job.dst->row(y);
-    if (dry && job.zero_where_dry) {
+    if ((dry && job.zero_where_dry) || (job.reads_nonzero && !(*job.reads_nonzero)[size_t(y)])) {
         std::fill(out, out + s.width(), 0.f);
         return;
     }
@@ -292,6 +293,39 @@ std::vector<std::uint8_t> sources_wet(const Sampler& s, const std::vector<std::u
         reads[y] = first <= last && before[size_t(last) + 1] - before[size_t(first)] > 0;
     }
     return reads;
+}
+
+namespace {
+
+/// Whether one of n values is other than 0: their bits but the sign or'ed, a block of
+/// them at a time (branch-free inside a block: it vectorises), stopping at the first
+/// block that has one (a plane's nonzero rows stop early).
+INKPLAY_VECTOR_CLONES
+bool row_has_nonzero(const float* row, int n)
+{
+    constexpr int kBlock = 64;
+    for (int x0 = 0; x0 < n; x0 += kBlock) {
+        const int x1 = std::min(n, x0 + kBlock);
+        std::uint32_t bits = 0;
+#pragma GCC ivdep
+        for (int x = x0; x < x1; ++x) {
+            std::uint32_t b;
+            std::memcpy(&b, row + x, sizeof b);
+            bits |= b & 0x7fffffffu;
+        }
+        if (bits != 0)
+            return true;
+    }
+    return false;
+}
+
+} // namespace
+
+std::vector<std::uint8_t> nonzero_rows(const Plane& p)
+{
+    std::vector<std::uint8_t> rows(size_t(p.height()), 0);
+    parallel_for_index(rows.size(), [&](size_t y) { rows[y] = row_has_nonzero(p.row(int(y)), p.width()); });
+    return rows;
 }
 
 void warp(const std::vector<WarpJob>& jobs, const Sampler& s, const std::vector<std::uint8_t>* reads_water)

@@ -90,9 +90,14 @@ struct WarpJob {
     /// The plane is 0 wherever no water is: a row whose sources hold none (`reads_water`
     /// below) is 0, not warped.
     bool zero_where_dry = false;
+    /// One flag a row of the result: some site of it reads a source row where `src` is
+    /// not 0 (sources_wet of nonzero_rows(src)); the other rows are 0, not warped. Null:
+    /// every row is warped. (For planes that are 0 on most of a shot's paper, as the
+    /// ink is where none was put, with `fresh_value` 0.)
+    const std::vector<std::uint8_t>* reads_nonzero = nullptr;
 };
-/// Every job, row by row: the sampler's row is read once for all of them (it stays in
-/// the cache), which is what makes carrying a state's ~40 planes affordable. With
+/// Every job, in bands of rows: the sampler's rows are read once for all of them (they
+/// stay in the cache), which is what makes carrying a state's ~40 planes affordable. With
 /// `reads_water` (one flag a row of the result: some site of it reads a source row that
 /// holds water; sources_wet), the jobs that are zero where dry fill the other rows
 /// with 0: what the warp of their zeros gives, bit for bit.
@@ -100,5 +105,8 @@ void warp(const std::vector<WarpJob>& jobs, const Sampler& s, const std::vector<
 
 /// Which rows of the result of a warp by `s` read a source row for which `wet` is set.
 std::vector<std::uint8_t> sources_wet(const Sampler& s, const std::vector<std::uint8_t>& wet);
+
+/// Which rows of `p` hold a value other than 0 (-0 counts as 0, NaN does not).
+std::vector<std::uint8_t> nonzero_rows(const Plane& p);
 
 } // namespace inkplay::sim

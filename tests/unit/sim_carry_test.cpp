@@ -231,6 +231,41 @@ TEST_CASE("rows_whose_sources_hold_no_water_are_left_unwarped_with_the_bits_of_t
     CHECK(st.f[1].at(21, 5) != 0.f);  // (the stray distributions went along)
 }
 
+TEST_CASE("rows_that_read_only_zeros_of_a_sparse_plane_are_left_unwarped_with_the_bits_of_the_warp")
+{
+    // The ink fixed in a disc, a stray grain of it far off, -0 and a denormal elsewhere
+    // (zero rows must give the warp's +0; a denormal is not 0), and the fixture and the
+    // coverage moved by a fractional shift: each plane the carry skips rows of must
+    // still be its warp, bit for bit, and the zero rows must be found.
+    sim::Simulation sim = wet_disc(64, 72);
+    sim::State& st = sim.mutable_state();
+    st.px[0].at(7, 3) = 0.004f;
+    st.px[1].at(50, 60) = -0.f;
+    st.px[2].at(30, 66) = 1e-40f;
+    st.carried->coverage.at(12, 20) = 1.f;
+    const std::vector<std::uint8_t> nonzero = sim::nonzero_rows(st.px[1]);
+    CHECK(std::count(nonzero.begin(), nonzero.end(), 1) < 40);  // (the disc's rows only)
+    CHECK(nonzero[60] == 0);
+    CHECK(sim::nonzero_rows(st.px[2])[66] == 1);
+    std::vector<std::pair<std::string, image::Plane>> before;
+    for (int k = 0; k < 3; ++k)
+        before.push_back({"px" + std::to_string(k), st.px[size_t(k)]});
+    before.push_back({"h", st.h});
+    before.push_back({"coverage", st.carried->coverage});
+    const sim::Carry carry = translation(64, 72, -2.25f, 0.75f);
+    sim::carry_state(st, carry, {});
+    const sim::Sampler s(carry.dx, carry.dy, carry.fresh);
+    for (const auto& [name, plane] : before) {
+        image::Plane expected(64, 72);
+        sim::warp(plane, expected, s, 0.f);
+        const image::Plane& carried = name == "h" ? st.h : name == "coverage" ? st.carried->coverage
+                                                                              : st.px[size_t(name[2] - '0')];
+        CHECK_MESSAGE(same_bits(carried, expected), name);
+    }
+    CHECK(st.px[0].at(5, 3) != 0.f);  // (the stray grain went along)
+    CHECK(st.px[2].at(28, 66) != 0.f);
+}
+
 TEST_CASE("a_palettes_dried_washes_and_their_marks_go_with_the_ink")
 {
     // A palette's wash dried (its marks set), carried by a whole number of sites: the
