@@ -52,23 +52,13 @@ constexpr int kWarpGroup = 4; ///< planes warped in one pass (the scratch planes
 /// The rows of `st` that hold water in any form: where none does, every plane of the
 /// water (both layers, their constituents, the lattice, the velocity, the last step's
 /// water and evaporation) is 0, and so is its warp. (Each row's scan stops at its
-/// first wet site: a wet row costs little, a dry one saves the warp of ~25 planes.)
+/// first wet block: a wet row costs little, a dry one saves the warp of ~25 planes.)
 std::vector<std::uint8_t> wet_rows(const State& st)
 {
     std::vector<const Plane*> water = {&st.rho, &st.s, &st.rho_prev, &st.evaporated};
     for (const Plane& f : st.f)
         water.push_back(&f);
-    std::vector<std::uint8_t> wet(size_t(st.height()), 0);
-    parallel_for_index(wet.size(), [&](size_t y) {
-        for (const Plane* p : water) {
-            const float* row = p->row(int(y));
-            if (std::any_of(row, row + st.width(), [](float v) { return v != 0.f; })) {
-                wet[y] = 1;
-                return;
-            }
-        }
-    });
-    return wet;
+    return nonzero_rows(water);
 }
 
 } // namespace

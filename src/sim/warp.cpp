@@ -323,8 +323,16 @@ bool row_has_nonzero(const float* row, int n)
 
 std::vector<std::uint8_t> nonzero_rows(const Plane& p)
 {
-    std::vector<std::uint8_t> rows(size_t(p.height()), 0);
-    parallel_for_index(rows.size(), [&](size_t y) { rows[y] = row_has_nonzero(p.row(int(y)), p.width()); });
+    return nonzero_rows(std::vector<const Plane*>{&p});
+}
+
+std::vector<std::uint8_t> nonzero_rows(const std::vector<const Plane*>& planes)
+{
+    std::vector<std::uint8_t> rows(planes.empty() ? 0 : size_t(planes[0]->height()), 0);
+    parallel_for_index(rows.size(), [&](size_t y) {
+        rows[y] = std::any_of(planes.begin(), planes.end(),
+                              [&](const Plane* p) { return row_has_nonzero(p->row(int(y)), p->width()); });
+    });
     return rows;
 }
 

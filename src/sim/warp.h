@@ -108,5 +108,7 @@ std::vector<std::uint8_t> sources_wet(const Sampler& s, const std::vector<std::u
 
 /// Which rows of `p` hold a value other than 0 (-0 counts as 0, NaN does not).
 std::vector<std::uint8_t> nonzero_rows(const Plane& p);
+/// Which rows of any of `planes` (all of one size) do.
+std::vector<std::uint8_t> nonzero_rows(const std::vector<const Plane*>& planes);
 
 } // namespace inkplay::sim
