@@ -30,8 +30,7 @@ bool is_still(const Carry& carry)
 
 /// Runs `jobs` in groups as large as `scratch` (each job's dst is a scratch plane),
 /// each group's results then swapped into the planes they came from.
-void warp_in_place(std::vector<std::pair<Plane*, WarpJob>> jobs, const Sampler& s, std::vector<Plane>& scratch,
-                   const std::vector<std::uint8_t>& reads_water)
+void warp_in_place(std::vector<std::pair<Plane*, WarpJob>> jobs, const Sampler& s, std::vector<Plane>& scratch)
 {
     for (size_t first = 0; first < jobs.size(); first += scratch.size()) {
         const size_t n = std::min(scratch.size(), jobs.size() - first);
@@ -41,7 +40,7 @@ void warp_in_place(std::vector<std::pair<Plane*, WarpJob>> jobs, const Sampler& 
             job.dst = &scratch[i];
             group.push_back(job);
         }
-        warp(group, s, &reads_water);
+        warp(group, s);
         for (size_t i = 0; i < n; ++i)
             std::swap(*jobs[first + i].first, scratch[i]);
     }
@@ -92,16 +91,16 @@ void carry_state(State& st, Carry&& carry, const CarryRules& rules)
     const std::vector<std::uint8_t> reads_water = sources_wet(s, wet_rows(st));
     // The water of both layers first: their constituents are carried as amounts (per
     // unit of water before, divided by the water after), so pigment is conserved.
-    constexpr bool zero_where_dry = true;
-    const WarpJob surface{&st.s, &s_after, 0.f, nullptr, nullptr, zero_where_dry},
-        lattice{&st.rho, &rho_after, 0.f, nullptr, nullptr, zero_where_dry};
-    warp({surface, lattice}, s, &reads_water);
+    const std::vector<std::uint8_t>* const wet = &reads_water;
+    const WarpJob surface{&st.s, &s_after, 0.f, nullptr, nullptr, wet},
+        lattice{&st.rho, &rho_after, 0.f, nullptr, nullptr, wet};
+    warp({surface, lattice}, s);
     std::vector<std::pair<Plane*, WarpJob>> jobs;
     for (Plane& p : st.ps)
-        jobs.push_back({&p, {&p, nullptr, 0.f, &st.s, &s_after, zero_where_dry}});
+        jobs.push_back({&p, {&p, nullptr, 0.f, &st.s, &s_after, wet}});
     for (Plane& p : st.pf)
-        jobs.push_back({&p, {&p, nullptr, 0.f, &st.rho, &rho_after, zero_where_dry}});
-    warp_in_place(std::move(jobs), s, scratch, reads_water);
+        jobs.push_back({&p, {&p, nullptr, 0.f, &st.rho, &rho_after, wet}});
+    warp_in_place(std::move(jobs), s, scratch);
     std::swap(st.s, s_after);
     std::swap(st.rho, rho_after);
     scratch.push_back(std::move(s_after));
@@ -109,9 +108,9 @@ void carry_state(State& st, Carry&& carry, const CarryRules& rules)
     // The lattice, the flow's own planes, the fixture, the coverage.
     jobs.clear();
     for (Plane& f : st.f)
-        jobs.push_back({&f, {&f, nullptr, 0.f, nullptr, nullptr, zero_where_dry}});
+        jobs.push_back({&f, {&f, nullptr, 0.f, nullptr, nullptr, wet}});
     for (Plane* p : {&st.ux, &st.uy, &st.rho_prev})
-        jobs.push_back({p, {p, nullptr, 0.f, nullptr, nullptr, zero_where_dry}});
+        jobs.push_back({p, {p, nullptr, 0.f, nullptr, nullptr, wet}});
     jobs.push_back({&st.rho_trim, {&st.rho_trim, nullptr, kNeverWet}});
     // The planes that are 0 where nothing was put or nothing happens (the ink fixed where
     // none was, the coverage off the objects, a palette's dried washes and their marks,
@@ -128,11 +127,9 @@ void carry_state(State& st, Carry&& carry, const CarryRules& rules)
     std::vector<std::vector<std::uint8_t>> reads_nonzero(sparse.size());
     for (size_t i = 0; i < sparse.size(); ++i) {
         reads_nonzero[i] = sources_wet(s, nonzero_rows(*sparse[i]));
-        WarpJob job{sparse[i], nullptr};
-        job.reads_nonzero = &reads_nonzero[i];
-        jobs.push_back({sparse[i], job});
+        jobs.push_back({sparse[i], {sparse[i], nullptr, 0.f, nullptr, nullptr, &reads_nonzero[i]}});
     }
-    warp_in_place(std::move(jobs), s, scratch, reads_water); // (six at a time now: the water planes are free)
+    warp_in_place(std::move(jobs), s, scratch); // (six at a time now: the water planes are free)
     carry_paper(st, carry, rules, s, scratch);
 }
 

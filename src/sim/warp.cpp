@@ -1,5 +1,6 @@
 #include "sim/warp.h"
 
+#include "common/error.h"
 #include "image/vector_clones.h"
 #include "sim/math.h"
 
@@ -243,10 +244,10 @@ struct RunVectors {
 /// Row y of one job's warp: one function for all its runs (a call each had cost as much
 /// as a short run's vectors).
 INKPLAY_VECTOR_CLONES
-void warp_job_row(const WarpJob& job, const Sampler& s, int y, bool dry)
+void warp_job_row(const WarpJob& job, const Sampler& s, int y)
 {
     float* out = job.dst->row(y);
-    if ((dry && job.zero_where_dry) || (job.reads_nonzero && !(*job.reads_nonzero)[size_t(y)])) {
+    if (job.reads_nonzero && !(*job.reads_nonzero)[size_t(y)]) {
         std::fill(out, out + s.width(), 0.f);
         return;
     }
@@ -260,8 +261,8 @@ void warp_job_row(const WarpJob& job, const Sampler& s, int y, bool dry)
         if (run.contiguous && !job.water)
             warp_run(job.src->row(0) + run.base, out, fx, fy, run.x0, run.x1, stride);
         else if (run.contiguous)
-            warp_amount_run(job.src->row(0) + run.base, job.water->row(0) + run.base, out, job.water_after->row(y),
-                            fx, fy, run.x0, run.x1, stride);
+            warp_amount_run(job.src->row(0) + run.base, job.water->row(0) + run.base, out, job.water_after->row(y), fx,
+                            fy, run.x0, run.x1, stride);
         else if (job.water)
             warp_amount_row(job.src->row(0), job.water->row(0), out + run.x0, job.water_after->row(y) + run.x0,
                             at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, n, stride);
@@ -336,14 +337,17 @@ std::vector<std::uint8_t> nonzero_rows(const std::vector<const Plane*>& planes)
     return rows;
 }
 
-void warp(const std::vector<WarpJob>& jobs, const Sampler& s, const std::vector<std::uint8_t>* reads_water)
+void warp(const std::vector<WarpJob>& jobs, const Sampler& s)
 {
+    for (const WarpJob& job : jobs)
+        if (job.reads_nonzero && job.fresh_value != 0.f)
+            throw Error(ErrorKind::internal, "a warp that skips its zero rows fills them with 0, not its fresh value");
     const int h = s.height();
     parallel_for_index(size_t((h + kWarpBand - 1) / kWarpBand), [&](size_t band) {
         const int y0 = int(band) * kWarpBand, y1 = std::min(h, y0 + kWarpBand);
         for (const WarpJob& job : jobs)
             for (int y = y0; y < y1; ++y)
-                warp_job_row(job, s, y, reads_water && !(*reads_water)[size_t(y)]);
+                warp_job_row(job, s, y);
     });
 }
 

@@ -87,21 +87,16 @@ struct WarpJob {
     float fresh_value = 0.f;
     const Plane* water = nullptr;
     const Plane* water_after = nullptr;
-    /// The plane is 0 wherever no water is: a row whose sources hold none (`reads_water`
-    /// below) is 0, not warped.
-    bool zero_where_dry = false;
-    /// One flag a row of the result: some site of it reads a source row where `src` is
-    /// not 0 (sources_wet of nonzero_rows(src)); the other rows are 0, not warped. Null:
-    /// every row is warped. (For planes that are 0 on most of a shot's paper, as the
-    /// ink is where none was put, with `fresh_value` 0.)
+    /// One flag a row of the result: some site of it reads a source row where `src` may
+    /// be other than 0 (sources_wet of nonzero_rows(src), or of the rows that hold
+    /// water for the water's planes); the other rows are 0, not warped: what the warp of
+    /// their zeros gives, bit for bit. Null: every row is warped. Only with
+    /// `fresh_value` 0 (a row read from nowhere is filled with 0 too).
     const std::vector<std::uint8_t>* reads_nonzero = nullptr;
 };
 /// Every job, in bands of rows: the sampler's rows are read once for all of them (they
-/// stay in the cache), which is what makes carrying a state's ~40 planes affordable. With
-/// `reads_water` (one flag a row of the result: some site of it reads a source row that
-/// holds water; sources_wet), the jobs that are zero where dry fill the other rows
-/// with 0: what the warp of their zeros gives, bit for bit.
-void warp(const std::vector<WarpJob>& jobs, const Sampler& s, const std::vector<std::uint8_t>* reads_water = nullptr);
+/// stay in the cache), which is what makes carrying a state's ~40 planes affordable.
+void warp(const std::vector<WarpJob>& jobs, const Sampler& s);
 
 /// Which rows of the result of a warp by `s` read a source row for which `wet` is set.
 std::vector<std::uint8_t> sources_wet(const Sampler& s, const std::vector<std::uint8_t>& wet);

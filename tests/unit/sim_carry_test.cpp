@@ -1,6 +1,7 @@
 // Moving shots (docs/model.md "Moving shots"): the backward warp, carrying a state
 // along a motion field, and temporal follow's deposit.
 
+#include "common/error.h"
 #include "sim/carry.h"
 #include "sim/palette_fit.h"
 #include "sim/pigments.h"
@@ -264,6 +265,17 @@ TEST_CASE("rows_that_read_only_zeros_of_a_sparse_plane_are_left_unwarped_with_th
     }
     CHECK(st.px[0].at(5, 3) != 0.f);  // (the stray grain went along)
     CHECK(st.px[2].at(28, 66) != 0.f);
+}
+
+TEST_CASE("a_warp_that_skips_zero_rows_refuses_a_fresh_value_its_fill_would_not_give")
+{
+    const image::Plane src = ramp_plane(20, 12);
+    const sim::Carry move = translation(20, 12, 0.f, 3.f);
+    const sim::Sampler s(move.dx, move.dy, move.fresh);
+    const std::vector<std::uint8_t> reads(12, 1);
+    image::Plane dst(20, 12);
+    CHECK_THROWS_AS(sim::warp({sim::WarpJob{&src, &dst, -1.f, nullptr, nullptr, &reads}}, s), inkplay::Error);
+    CHECK_NOTHROW(sim::warp({sim::WarpJob{&src, &dst, 0.f, nullptr, nullptr, &reads}}, s));
 }
 
 TEST_CASE("a_palettes_dried_washes_and_their_marks_go_with_the_ink")
