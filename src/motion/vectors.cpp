@@ -1,5 +1,6 @@
 #include "motion/vectors.h"
 
+#include "image/vector_clones.h"
 #include "sim/warp.h"
 
 #include <cmath>
@@ -12,6 +13,23 @@ using sim::MaskPlane;
 using sim::Plane;
 
 namespace {
+
+/// The forward/backward check of one row (carry_between): a site is fresh where the
+/// vectors found at its source do not lead back to it within the tolerance.
+/// Branch-free, in a kernel of its own: it vectorises.
+INKPLAY_VECTOR_CLONES
+void mark_mismatches(const float* bxs, const float* bys, const float* exs, const float* eys, float sign,
+                     float tolerance, int width, std::uint8_t* fresh)
+{
+#pragma GCC ivdep
+    for (int x = 0; x < width; ++x) {
+        const float bx = bxs[x], by = bys[x], ex = exs[x], ey = eys[x];
+        const float mx = bx + sign * ex, my = by + sign * ey;
+        const float allowed = tolerance + 0.25f * std::sqrt(bx * bx + by * by);
+        // NaN: from outside the canvas, where the sampler leaves it fresh anyway
+        fresh[x] = std::uint8_t(int(ex == ex) & int(mx * mx + my * my > allowed * allowed));
+    }
+}
 
 /// The vectors of one direction in sites, y down.
 Field decode_field(Plane x, Plane y, bool negate_x, bool negate_y, const Convention& c, const Plane* alpha)
@@ -190,17 +208,8 @@ std::optional<sim::Carry> carry_between(const sim::FrameVectors* previous, const
         const float sign = forward_before ? 1.f : -1.f; // b + f = 0, or b - b_before = 0
         sim::parallel_for_index(size_t(h), [&](size_t yi) {
             const int y = int(yi);
-            const float *bxs = backward->dx.row(y), *bys = backward->dy.row(y);
-            const float *exs = expected.dx.row(y), *eys = expected.dy.row(y);
-            std::uint8_t* fresh = carry.fresh.row(y);
-#pragma GCC ivdep
-            for (int x = 0; x < w; ++x) {  // (branch-free: the row vectorises)
-                const float bx = bxs[x], by = bys[x], ex = exs[x], ey = eys[x];
-                const float mx = bx + sign * ex, my = by + sign * ey;
-                const float allowed = tolerance + 0.25f * std::sqrt(bx * bx + by * by);
-                // NaN: from outside the canvas, where the sampler leaves it fresh anyway
-                fresh[x] = std::uint8_t(int(ex == ex) & int(mx * mx + my * my > allowed * allowed));
-            }
+            mark_mismatches(backward->dx.row(y), backward->dy.row(y), expected.dx.row(y), expected.dy.row(y), sign,
+                            tolerance, w, carry.fresh.row(y));
         });
         sampler->leave_fresh(carry.fresh);
         carry.sampler = std::move(sampler);

@@ -40,6 +40,62 @@ void sampler_row(const float* dx, const float* dy, const std::uint8_t* fresh, in
     }
 }
 
+/// Where `is_fresh` is 1, a row of a sampler reads nothing (sampler_row's values where
+/// a site does not read); whether that changed a site that read. Branch-free: it
+/// vectorises.
+INKPLAY_VECTOR_CLONES
+int leave_row_fresh(const std::uint8_t* is_fresh, int width, std::int32_t* at, float* fx, float* fy, std::uint8_t* next)
+{
+    int any = 0;
+#pragma GCC ivdep
+    for (int x = 0; x < width; ++x) {
+        const bool reads = is_fresh[x] == 0;
+        const std::int32_t on = -std::int32_t(reads); // (all ones where it still reads)
+        any |= int(!reads) & int(at[x] >= 0);
+        at[x] = (at[x] & on) | ~on;
+        fx[x] = keep_if(reads, fx[x]);
+        fy[x] = keep_if(reads, fy[x]);
+        next[x] = std::uint8_t(next[x] & on);
+    }
+    return any;
+}
+
+/// Whether a site reads its pair of sources: it reads, with a neighbour to the right
+/// and below (Sampler::next's bits 0 and 1).
+[[gnu::always_inline]] inline int reads_pair(std::int32_t at, std::uint8_t next)
+{
+    return int(at >= 0) & int((next & 3) == 3);
+}
+
+/// What find_runs needs of one row of a sampler, branch-free (it vectorises): the least
+/// and the greatest offset read (`most` -1: none), and a flag a site for the run scan:
+/// `more[x]` site x goes on with a contiguous run (it reads its pair of sources, the
+/// one after its left neighbour's), `start[x]` site x can begin a contiguous run of
+/// two; each with a last flag past the row that ends any run there.
+INKPLAY_VECTOR_CLONES
+void run_flags(const std::int32_t* at, const std::uint8_t* next, int width, std::uint8_t* more, std::uint8_t* start,
+               std::int32_t& least, std::int32_t& most)
+{
+    std::int32_t lo = std::numeric_limits<std::int32_t>::max(), hi = -1;
+#pragma GCC ivdep
+    for (int x = 0; x < width; ++x) {
+        const std::int32_t on = -std::int32_t(at[x] >= 0); // (all ones where it reads)
+        lo = std::min(lo, (at[x] & on) | (std::numeric_limits<std::int32_t>::max() & ~on));
+        hi = std::max(hi, at[x]);
+    }
+    least = lo, most = hi;
+    more[0] = 0; // (the row's first site begins a run)
+#pragma GCC ivdep
+    for (int x = 1; x < width; ++x)
+        more[x] = std::uint8_t(reads_pair(at[x], next[x]) & int(at[x] == at[x - 1] + 1));
+#pragma GCC ivdep
+    for (int x = 0; x < width - 1; ++x)
+        start[x] = std::uint8_t(reads_pair(at[x], next[x]) & int(at[x + 1] == at[x] + 1));
+    start[width - 1] = 0;
+    more[width] = 0;
+    start[width] = 1;
+}
+
 } // namespace
 
 Sampler::Sampler(const Plane& dx, const Plane& dy, const MaskPlane& fresh)
@@ -68,19 +124,7 @@ void Sampler::leave_fresh(const MaskPlane& fresh)
         const std::uint8_t* is_fresh = fresh.row(y);
         if (std::all_of(is_fresh, is_fresh + m_width, [](std::uint8_t f) { return f == 0; }))
             return; // (most rows: as they are)
-        std::int32_t* a = at.row(y);
-        float *x_share = fx.row(y), *y_share = fy.row(y);
-        std::uint8_t* n = next.row(y);
-        int any = 0;
-        for (int x = 0; x < m_width; ++x) { // (sampler_row's values where a site does not read)
-            const bool reads = is_fresh[x] == 0;
-            any |= int(!reads) & int(a[x] >= 0);
-            a[x] = reads ? a[x] : -1;
-            x_share[x] = keep_if(reads, x_share[x]);
-            y_share[x] = keep_if(reads, y_share[x]);
-            n[x] = reads ? n[x] : 0;
-        }
-        redo[yi] = std::uint8_t(any);
+        redo[yi] = std::uint8_t(leave_row_fresh(is_fresh, m_width, at.row(y), fx.row(y), fy.row(y), next.row(y)));
     });
     find_runs(&redo);
 }
@@ -101,31 +145,24 @@ void Sampler::find_runs(const std::vector<std::uint8_t>* redo)
         source_rows[yi] = {m_height, -1};
         const std::int32_t* a = at.row(int(yi));
         const std::uint8_t* n = next.row(int(yi));
-        // (the least and the greatest offset read: their rows, and the one below the
-        // last; no division a site)
-        std::int32_t least = std::numeric_limits<std::int32_t>::max(), most = -1;
-        for (int x = 0; x < m_width; ++x) {
-            const bool reads = a[x] >= 0;
-            least = std::min(least, reads ? a[x] : least);
-            most = std::max(most, a[x]);
-        }
+        // A contiguous run from x goes on while its sites' `more` flags are 1; any other
+        // run until a site whose `start` flag is 1 (run_flags): each run's end found by
+        // memchr, not site by site.
+        thread_local std::vector<std::uint8_t> more, start;
+        more.resize(size_t(m_width) + 1);
+        start.resize(size_t(m_width) + 1);
+        std::int32_t least = 0, most = -1;
+        run_flags(a, n, m_width, more.data(), start.data(), least, most);
         if (most >= 0)
             source_rows[yi] = {int(least / stride), std::min(int(most / stride) + 1, m_height - 1)};
-        auto pair_from = [&](int x) { return a[x] >= 0 && (n[x] & 3) == 3; };
         std::vector<Run>& out = rows[yi];
-        int x = 0;
-        while (x < m_width) {
-            const std::int32_t base = a[x] - x;
-            const bool contiguous = pair_from(x);
-            int end = x + 1;
-            if (contiguous)
-                while (end < m_width && a[end] == base + end && pair_from(end))
-                    ++end;
-            else
-                while (end < m_width && !(pair_from(end) && end + 1 < m_width && a[end + 1] == a[end] + 1))
-                    ++end;
-            out.push_back({x, end, base, contiguous});
-            x = end;
+        for (int x = 0; x < m_width;) {
+            const bool contiguous = reads_pair(a[x], n[x]) != 0;
+            const std::uint8_t* flags = contiguous ? more.data() : start.data();
+            const void* end = std::memchr(flags + x + 1, contiguous ? 0 : 1, size_t(m_width - x));
+            const int e = int(static_cast<const std::uint8_t*>(end) - flags);
+            out.push_back({x, e, a[x] - x, contiguous});
+            x = e;
         }
     });
     runs.clear();

@@ -137,6 +137,58 @@ TEST_CASE("a_turning_zooming_warp_gives_at_every_site_the_bilinear_value_of_its_
     CHECK(wrong == 0);
 }
 
+TEST_CASE("a_samplers_runs_split_each_row_as_a_site_by_site_scan_does")
+{
+    // The runs' definition, site by site: a contiguous run goes on while each site
+    // reads its pair of sources, each the one after its left neighbour's; any other run
+    // until a site that could begin a contiguous run of two. The sampler finds the same
+    // runs from flags and memchr: for a turning, zooming camera, for jittered vectors
+    // (runs of one and two), and with fresh sites left out afterwards (the rows redone).
+    const int w = 203, h = 61;
+    auto scan = [&](const sim::Sampler& s) {
+        std::vector<sim::Sampler::Run> runs;
+        for (int y = 0; y < h; ++y) {
+            const std::int32_t* a = s.at.row(y);
+            const std::uint8_t* n = s.next.row(y);
+            auto pair = [&](int x) { return a[x] >= 0 && (n[x] & 3) == 3; };
+            for (int x = 0, end = 0; x < w; x = end) {
+                const bool contiguous = pair(x);
+                for (end = x + 1; end < w; ++end)
+                    if (contiguous ? !(a[end] == a[end - 1] + 1 && pair(end))
+                                   : pair(end) && end + 1 < w && a[end + 1] == a[end] + 1)
+                        break;
+                runs.push_back({x, end, a[x] - x, contiguous});
+            }
+        }
+        return runs;
+    };
+    auto same = [](const std::vector<sim::Sampler::Run>& a, const std::vector<sim::Sampler::Run>& b) {
+        return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const auto& p, const auto& q) {
+                   return p.x0 == q.x0 && p.x1 == q.x1 && p.base == q.base && p.contiguous == q.contiguous;
+               });
+    };
+    sim::Plane dx(w, h), dy(w, h), jx(w, h), jy(w, h);
+    image::MaskPlane fresh(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float cx = x - w / 2.f, cy = y - h / 2.f;
+            dx.at(x, y) = 1.031f * (0.998f * cx - 0.061f * cy) - cx - 2.3f;
+            dy.at(x, y) = 1.031f * (0.061f * cx + 0.998f * cy) - cy + 0.4f;
+            jx.at(x, y) = 0.6f * std::sin(1.7f * x + 0.3f * y); // (rounds to -1, 0 or 1 site)
+            jy.at(x, y) = 0.6f * std::cos(0.9f * x * y);
+            fresh.at(x, y) = std::uint8_t((x * 7 + y * 3) % 23 == 0 || (y > 40 && x > 150));
+        }
+    sim::Sampler turning(dx, dy, image::MaskPlane()), jittered(jx, jy, image::MaskPlane());
+    CHECK(same(turning.runs, scan(turning)));
+    CHECK(same(jittered.runs, scan(jittered)));
+    const size_t before = turning.runs.size();
+    turning.leave_fresh(fresh);
+    jittered.leave_fresh(fresh);
+    CHECK(turning.runs.size() > before); // (the fresh sites cut runs)
+    CHECK(same(turning.runs, scan(turning)));
+    CHECK(same(jittered.runs, scan(jittered)));
+}
+
 TEST_CASE("an_integer_translation_moves_each_value_by_that_many_sites_and_the_way_in_is_fresh")
 {
     const image::Plane src = ramp_plane(40, 30);
