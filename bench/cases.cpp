@@ -14,6 +14,7 @@
 #include "sim/traffic.h"
 
 #include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/hash.h>
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/strutil.h>
 
@@ -145,6 +146,35 @@ sim::FrameVectors moving_vectors(int w, int h, double disc_x)
     return v;
 }
 
+/// The planes of `st` whose values `carry` changes: what a carry writes (the carry's
+/// vectors, handed over as the state's record of the motion, are moved in, not
+/// written). Found by hashing every plane before and after, on a copy.
+std::vector<const sim::Plane*> planes_a_carry_writes(const sim::State& st, const sim::Carry& carry)
+{
+    auto hashes = [](const sim::State& s) {
+        std::vector<std::pair<std::string, unsigned long long>> out;
+        sim::for_each_plane(s, [&](const std::string& name, const sim::Plane& p) {
+            unsigned long long h = 1;
+            for (int y = 0; y < p.height(); ++y)
+                h = OIIO::xxhash::XXH64(p.row(y), size_t(p.width()) * sizeof(float), h);
+            out.emplace_back(name, h);
+        });
+        return out;
+    };
+    sim::State carried = st;
+    sim::carry_state(carried, carry, sim::CarryRules{});
+    const auto before = hashes(st), after = hashes(carried);
+    std::vector<const sim::Plane*> planes;
+    size_t i = 0;
+    sim::for_each_plane(st, [&](const std::string& name, const sim::Plane& p) {
+        const bool handed_over = name == "carried.moved_x" || name == "carried.moved_y";
+        if (!handed_over && before[i].second != after[i].second)
+            planes.push_back(&p);
+        ++i;
+    });
+    return planes;
+}
+
 /// Temporal follow's transport between two frames of an HD shot: the carry computed from
 /// both frames' vectors (motion/vectors.h), the state and the paper carried
 /// (sim/carry.h), in fully wet steps measured here; for a fully wet state (the worst
@@ -165,8 +195,16 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
     // the state (its vectors become the state's record of the motion); a copy of it,
     // untimed, carries the stroke. Each part is stated as the median of its ratios to
     // the step of its own round (the VM's drift falls on both) and its median time.
-    std::vector<double> steps, finds, transports, partlies;
-    std::vector<double> find_steps, transport_steps, both_steps, partly_steps, partly_both_steps;
+    // The least any transport pass that writes its result can take: a plain copy of the
+    // planes the carry writes (docs/performance.md, "Moving shots": the one-step
+    // target against it).
+    const std::vector<const sim::Plane*> written =
+        planes_a_carry_writes(sim.state(), *motion::carry_between(&before, now, 1.f));
+    std::vector<sim::Plane> copies;
+    for (const sim::Plane* p : written)
+        copies.emplace_back(p->width(), p->height(), sim::Plane::Uninitialized{});
+    std::vector<double> steps, finds, transports, partlies, plain_copies;
+    std::vector<double> find_steps, transport_steps, both_steps, partly_steps, partly_both_steps, copy_steps;
     for (int r = 0; r <= (quick ? 3 : 9); ++r) { // (the first a warm-up)
         auto t0 = Clock::now();
         sim.step();
@@ -181,8 +219,15 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
         t0 = Clock::now();
         sim::carry_state(stroke.mutable_state(), std::move(copy), sim::CarryRules{});
         const double partly = seconds_since(t0);
+        t0 = Clock::now();
+        tbb::parallel_for(0, h, [&](int y) {
+            for (size_t i = 0; i < written.size(); ++i)
+                std::copy(written[i]->row(y), written[i]->row(y) + w, copies[i].row(y));
+        });
+        const double copy_time = seconds_since(t0);
         if (r == 0)
             continue;
+        plain_copies.push_back(copy_time), copy_steps.push_back(copy_time / step);
         steps.push_back(step), finds.push_back(find), transports.push_back(transport), partlies.push_back(partly);
         find_steps.push_back(find / step), transport_steps.push_back(transport / step);
         both_steps.push_back((find + transport) / step), partly_steps.push_back(partly / step);
@@ -204,6 +249,12 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
                                             1e3 * part.t, part.steps, 1e3 * median(steps));
         results.push_back(r);
     }
+    Result floor = make("follow", w, h, threads, median(plain_copies), 0);
+    floor.note = OIIO::Strutil::fmt::format(
+        "  (a plain copy of the {} planes the carry changes: {:.1f} ms = {:.2f} fully wet steps, about the least a "
+        "transport pass can take)",
+        written.size(), 1e3 * median(plain_copies), median(copy_steps));
+    results.push_back(floor);
     return results;
 }
 
