@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace inkplay::sim {
 
@@ -98,60 +100,83 @@ bool any_above_zero(const Plane& p)
     return top + g * (bottom - top);
 }
 
-/// Sites of a row sample_row takes at a time (their taps in arrays on the stack).
-constexpr int kSampleBlock = 256;
+/// Sites of a row sample_row takes at a time (their taps in arrays on the stack; each
+/// block's end also ends a run).
+constexpr int kSampleBlock = 512;
+
+/// Site k of a run whose taps lie side by side: each texture's four neighbours are
+/// `a[t][k]`, the one after it and the two a row below.
+[[gnu::always_inline]] inline void sample_side_by_side(const float* const a[4], std::int32_t stride, const float* f,
+                                                       const float* g, float* const o[4], int k)
+{
+    o[0][k] = bilinear(a[0][k], a[0][k + 1], a[0][k + stride], a[0][k + stride + 1], f[k], g[k]);
+    o[1][k] = bilinear(a[1][k], a[1][k + 1], a[1][k + stride], a[1][k + stride + 1], f[k], g[k]);
+    o[2][k] = bilinear(a[2][k], a[2][k + 1], a[2][k + stride], a[2][k + stride + 1], f[k], g[k]);
+    o[3][k] = bilinear(a[3][k], a[3][k + 1], a[3][k + stride], a[3][k + stride + 1], f[k], g[k]);
+}
 
 /// The four textures sampled along a row at the coordinates (px, py): bilinear,
 /// periodic; the taps found once for all four (each texture's value is what sampling
 /// it alone gives, bit for bit). Carried paper coordinates move together, so a row's
 /// sites mostly read side by side: runs whose taps follow on from each other (no wrap
 /// between) load their neighbours as vectors, the rest gather them one by one. The same
-/// arithmetic either way.
+/// arithmetic either way. The runs are found as the sampler's are (Sampler::find_runs):
+/// two flags a site set in vectorised loops, then each run's end by memchr; a run's
+/// last sites are one vector ending at its end (run_vectors), not a scalar tail (a
+/// zooming camera's paper breaks rows into runs of a few dozen sites).
 INKPLAY_VECTOR_CLONES
 void sample_row(const float* const texture[4], std::int32_t stride, int tw, int th, const float* px, const float* py,
                 float* const out[4], int width)
 {
     const float inv_tw = 1.f / float(tw), inv_th = 1.f / float(th);
-    const float *t0 = texture[0], *t1 = texture[1], *t2 = texture[2], *t3 = texture[3];
     for (int b0 = 0; b0 < width; b0 += kSampleBlock) {
         const int n = std::min(kSampleBlock, width - b0);
         std::int32_t ia[kSampleBlock], ib[kSampleBlock], ic[kSampleBlock], id[kSampleBlock];
         float f[kSampleBlock], g[kSampleBlock];
+        // `pair[k]`: site k's taps lie side by side (right and below, no wrap between);
+        // `more[k]`: and they follow on from site k - 1's. A last flag past the block
+        // ends any run there.
+        std::uint8_t pair[kSampleBlock + 1], more[kSampleBlock + 1];
 #pragma GCC ivdep
         for (int j = 0; j < n; ++j)
             paper_taps(px[b0 + j], py[b0 + j], tw, th, inv_tw, inv_th, stride, ia[j], ib[j], ic[j], id[j], f[j], g[j]);
-        float *o0 = out[0] + b0, *o1 = out[1] + b0, *o2 = out[2] + b0, *o3 = out[3] + b0;
-        int j = 0;
-        while (j < n) {
-            // A run: each site's taps one on from the last one's, right and below with no
-            // wrap; else the sites up to the next such pair, gathered.
-            auto side_by_side = [&](int k) {
-                return ib[k] == ia[k] + 1 && ic[k] == ia[k] + stride && id[k] == ic[k] + 1;
-            };
-            int end = j + 1;
-            if (side_by_side(j)) {
-                while (end < n && ia[end] == ia[j] + (end - j) && side_by_side(end))
-                    ++end;
+#pragma GCC ivdep
+        for (int k = 0; k < n; ++k)
+            pair[k] = std::uint8_t(int(ib[k] == ia[k] + 1) & int(ic[k] == ia[k] + stride) & int(id[k] == ic[k] + 1));
+        more[0] = 0;
+#pragma GCC ivdep
+        for (int k = 1; k < n; ++k)
+            more[k] = std::uint8_t(int(pair[k]) & int(ia[k] == ia[k - 1] + 1));
+        pair[n] = 1;
+        more[n] = 0;
+        float* const o[4] = {out[0] + b0, out[1] + b0, out[2] + b0, out[3] + b0};
+        for (int j = 0; j < n;) {
+            // A run of sites side by side goes on while `more` is 1; gathered sites go up
+            // to the next site whose taps are side by side.
+            const bool side_by_side = pair[j] != 0;
+            const std::uint8_t* flags = side_by_side ? more : pair;
+            const void* stop = std::memchr(flags + j + 1, side_by_side ? 0 : 1, size_t(n - j));
+            const int end = int(static_cast<const std::uint8_t*>(stop) - flags);
+            if (side_by_side) {
                 const std::int32_t base = ia[j] - j;
-                const float *a0 = t0 + base, *a1 = t1 + base, *a2 = t2 + base, *a3 = t3 + base;
-                for (const float* t : {a0, a1, a2, a3})
+                const float* const a[4] = {texture[0] + base, texture[1] + base, texture[2] + base, texture[3] + base};
+                for (const float* t : a)
                     prefetch_two_rows_below(t, j, end, stride);
+                const RunVectors v = run_vectors(j, end);
 #pragma GCC ivdep
-                for (int k = j; k < end; ++k) {
-                    o0[k] = bilinear(a0[k], a0[k + 1], a0[k + stride], a0[k + stride + 1], f[k], g[k]);
-                    o1[k] = bilinear(a1[k], a1[k + 1], a1[k + stride], a1[k + stride + 1], f[k], g[k]);
-                    o2[k] = bilinear(a2[k], a2[k + 1], a2[k + stride], a2[k + stride + 1], f[k], g[k]);
-                    o3[k] = bilinear(a3[k], a3[k + 1], a3[k + stride], a3[k + stride + 1], f[k], g[k]);
-                }
+                for (int k = j; k < v.end; ++k)
+                    sample_side_by_side(a, stride, f, g, o, k);
+#pragma GCC ivdep
+                for (int k = v.tail; k < end; ++k)
+                    sample_side_by_side(a, stride, f, g, o, k);
             } else {
-                while (end < n && !side_by_side(end))
-                    ++end;
+                const float *t0 = texture[0], *t1 = texture[1], *t2 = texture[2], *t3 = texture[3];
 #pragma GCC ivdep
                 for (int k = j; k < end; ++k) {
-                    o0[k] = bilinear(t0[ia[k]], t0[ib[k]], t0[ic[k]], t0[id[k]], f[k], g[k]);
-                    o1[k] = bilinear(t1[ia[k]], t1[ib[k]], t1[ic[k]], t1[id[k]], f[k], g[k]);
-                    o2[k] = bilinear(t2[ia[k]], t2[ib[k]], t2[ic[k]], t2[id[k]], f[k], g[k]);
-                    o3[k] = bilinear(t3[ia[k]], t3[ib[k]], t3[ic[k]], t3[id[k]], f[k], g[k]);
+                    o[0][k] = bilinear(t0[ia[k]], t0[ib[k]], t0[ic[k]], t0[id[k]], f[k], g[k]);
+                    o[1][k] = bilinear(t1[ia[k]], t1[ib[k]], t1[ic[k]], t1[id[k]], f[k], g[k]);
+                    o[2][k] = bilinear(t2[ia[k]], t2[ib[k]], t2[ic[k]], t2[id[k]], f[k], g[k]);
+                    o[3][k] = bilinear(t3[ia[k]], t3[ib[k]], t3[ic[k]], t3[id[k]], f[k], g[k]);
                 }
             }
             j = end;

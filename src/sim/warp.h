@@ -60,6 +60,26 @@ class Sampler {
     std::int32_t m_stride = 0; ///< the sampled planes' row stride, in values
 };
 
+/// Sites a run computes as one vector (AVX-512's width, two of AVX2's). A run's last
+/// sites are the vector that ends at the run's end, overlapping the one before (those
+/// sites computed twice, to the same values), not a tail one by one: a turning or
+/// zooming camera's rows break into runs ~150 sites long (a carried paper's into
+/// shorter ones), and their tails had cost more than their vectors.
+constexpr int kRunVector = 16;
+
+/// A run [x0, x1) in whole vectors: [x0, end), then the last vector [tail, x1) (tail =
+/// end where there is no rest; a run shorter than a vector is all tail).
+struct RunVectors {
+    int end, tail;
+};
+[[gnu::always_inline]] inline RunVectors run_vectors(int x0, int x1)
+{
+    if (x1 - x0 < kRunVector)
+        return {x0, x0};
+    const int end = x0 + (x1 - x0) / kRunVector * kRunVector;
+    return {end, end < x1 ? x1 - kRunVector : end};
+}
+
 /// Asks for the row two below `src`'s sites x0 .. x1, a cache line at a time: the
 /// source row that a backward warp's next row reads and this one does not (a smooth
 /// motion's next row reads one row further down). The hardware's prefetch does not
