@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 namespace inkplay::sim {
 
@@ -333,6 +334,17 @@ void regenerate(State& st, const CarryRules& rules, Plane& stretch, bool was_fad
     });
 }
 
+/// 1 at the sites of a row that carry nothing or read from past the canvas' last sites
+/// (carry_coordinates gives them the still world's paper), else 0; branch-free: it
+/// vectorises.
+INKPLAY_VECTOR_CLONES
+void mark_uncarried(const std::int32_t* at, const std::uint8_t* next, int width, std::uint8_t* flags)
+{
+#pragma GCC ivdep
+    for (int x = 0; x < width; ++x)
+        flags[x] = std::uint8_t(int(at[x] < 0) | int((next[x] & Sampler::kPastTheEdge) != 0));
+}
+
 /// Each carried coordinate plane warped with the content; sites with nothing to carry
 /// (fresh), and those whose source lies past the canvas' last sites (where the ink is
 /// read from the edge, but coordinates read so would squeeze the paper), get the still
@@ -357,16 +369,22 @@ bool carry_coordinates(Carried& c, const Sampler& s, std::vector<Plane>& scratch
     warp(jobs, s);
     for (size_t i = 0; i < planes.size(); ++i)
         std::swap(*planes[i], scratch[i]);
-    // The coordinates of sites with nothing carried: the still world's.
+    // The coordinates of sites with nothing carried: the still world's. (A few sites a
+    // row, found by memchr in the row's flags.)
     const int coordinates = fading ? 4 : 2;  // (x, y pairs; not the fade)
+    const int width = c.paper_x.width();
     parallel_for_index(size_t(c.paper_x.height()), [&](size_t yi) {
         const int y = int(yi);
-        const std::int32_t* at = s.at.row(y);
-        const std::uint8_t* next = s.next.row(y);
-        for (int x = 0; x < c.paper_x.width(); ++x)
-            if (at[x] < 0 || (next[x] & Sampler::kPastTheEdge))
-                for (int k = 0; k < coordinates; ++k)
-                    planes[size_t(k)]->at(x, y) = float(k % 2 == 0 ? world.x(x, y) : world.y(x, y));
+        thread_local std::vector<std::uint8_t> flags;
+        flags.resize(size_t(width));
+        mark_uncarried(s.at.row(y), s.next.row(y), width, flags.data());
+        const std::uint8_t* first = flags.data();
+        for (const void* p = std::memchr(first, 1, size_t(width)); p;) {
+            const int x = int(static_cast<const std::uint8_t*>(p) - first);
+            for (int k = 0; k < coordinates; ++k)
+                planes[size_t(k)]->at(x, y) = float(k % 2 == 0 ? world.x(x, y) : world.y(x, y));
+            p = x + 1 < width ? std::memchr(first + x + 1, 1, size_t(width - x - 1)) : nullptr;
+        }
     });
     return fading;
 }
