@@ -95,11 +95,16 @@ void carry_state(State& st, Carry&& carry, const CarryRules& rules)
     const WarpJob surface{&st.s, &s_after, 0.f, nullptr, nullptr, wet},
         lattice{&st.rho, &rho_after, 0.f, nullptr, nullptr, wet};
     warp({surface, lattice}, s);
+    // (a group's amounts by the same water as far as they go: warp() reads that water
+    // once for them)
     std::vector<std::pair<Plane*, WarpJob>> jobs;
-    for (Plane& p : st.ps)
-        jobs.push_back({&p, {&p, nullptr, 0.f, &st.s, &s_after, wet}});
-    for (Plane& p : st.pf)
-        jobs.push_back({&p, {&p, nullptr, 0.f, &st.rho, &rho_after, wet}});
+    for (size_t first = 0; first < st.ps.size(); first += size_t(kWarpGroup)) {
+        const size_t last = std::min(st.ps.size(), first + size_t(kWarpGroup));
+        for (size_t c = first; c < last; ++c)
+            jobs.push_back({&st.ps[c], {&st.ps[c], nullptr, 0.f, &st.s, &s_after, wet}});
+        for (size_t c = first; c < last; ++c)
+            jobs.push_back({&st.pf[c], {&st.pf[c], nullptr, 0.f, &st.rho, &rho_after, wet}});
+    }
     warp_in_place(std::move(jobs), s, scratch);
     std::swap(st.s, s_after);
     std::swap(st.rho, rho_after);

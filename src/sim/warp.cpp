@@ -258,6 +258,97 @@ namespace {
         out[x] = warp_amount_site(src, water, water_after, fx, fy, x, stride);
 }
 
+/// Up to kAmountGroup amounts warped by the same water, site x of a contiguous run: the
+/// water's four taps and its value after loaded once for all of them; each plane's
+/// value is warp_amount_site's, the same operations in the same order.
+constexpr int kAmountGroup = 4;
+
+template <int N>
+[[gnu::always_inline]] inline void warp_amounts_site(const float* const src[kAmountGroup], const float* water,
+                                                     float* const out[kAmountGroup], const float* water_after,
+                                                     const float* fx, const float* fy, int x, std::int32_t stride)
+{
+    const float wa = water[x], wb = water[x + 1], wc = water[x + stride], wd = water[x + stride + 1];
+    const float after = water_after[x], f = fx[x], g = fy[x];
+    auto plane = [&](const float* p, float* o) __attribute__((always_inline))
+    {
+        const float a = p[x] * wa, b = p[x + 1] * wb, c = p[x + stride] * wc, d = p[x + stride + 1] * wd;
+        const float top = a + f * (b - a), bottom = c + f * (d - c);
+        const float amount = top + g * (bottom - top);
+        o[x] = !(after > 0.f) ? 0.f : amount / after;
+    };
+    plane(src[0], out[0]);
+    if constexpr (N > 1)
+        plane(src[1], out[1]);
+    if constexpr (N > 2)
+        plane(src[2], out[2]);
+    if constexpr (N > 3)
+        plane(src[3], out[3]);
+}
+
+template <int N>
+[[gnu::always_inline]] inline void
+warp_amounts_run(const float* const src[kAmountGroup], const float* water, float* const out[kAmountGroup],
+                 const float* water_after, const float* fx, const float* fy, int x0, int x1, std::int32_t stride)
+{
+    for (int k = 0; k < N; ++k)
+        prefetch_two_rows_below(src[k], x0, x1, stride);
+    prefetch_two_rows_below(water, x0, x1, stride);
+    const RunVectors v = run_vectors(x0, x1);
+#pragma GCC ivdep
+    for (int x = x0; x < v.end; ++x)
+        warp_amounts_site<N>(src, water, out, water_after, fx, fy, x, stride);
+#pragma GCC ivdep
+    for (int x = v.tail; x < x1; ++x)
+        warp_amounts_site<N>(src, water, out, water_after, fx, fy, x, stride);
+}
+
+/// Row y of `n` (2 .. kAmountGroup) jobs that warp amounts by the same water (and skip
+/// the same rows): their contiguous runs in one pass (warp_amounts_run), the others
+/// plane by plane as warp_job_row does them.
+INKPLAY_VECTOR_CLONES
+void warp_amounts_row(const WarpJob* jobs, int n, const Sampler& s, int y)
+{
+    const WarpJob& first = jobs[0];
+    float* out[kAmountGroup] = {};
+    for (int k = 0; k < n; ++k)
+        out[k] = jobs[k].dst->row(y);
+    if (first.reads_nonzero && !(*first.reads_nonzero)[size_t(y)]) {
+        for (int k = 0; k < n; ++k)
+            std::fill(out[k], out[k] + s.width(), 0.f);
+        return;
+    }
+    const float *fx = s.fx.row(y), *fy = s.fy.row(y);
+    const std::int32_t* at = s.at.row(y);
+    const std::uint8_t* next = s.next.row(y);
+    const auto stride = std::int32_t(first.src->stride());
+    const float* water_after = first.water_after->row(y);
+    for (std::uint32_t r = s.row_runs[size_t(y)]; r < s.row_runs[size_t(y) + 1]; ++r) {
+        const Sampler::Run& run = s.runs[r];
+        if (!run.contiguous) {
+            for (int k = 0; k < n; ++k)
+                warp_amount_row(jobs[k].src->row(0), first.water->row(0), out[k] + run.x0, water_after + run.x0,
+                                at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, run.x1 - run.x0, stride);
+            continue;
+        }
+        const float* src[kAmountGroup] = {};
+        for (int k = 0; k < n; ++k)
+            src[k] = jobs[k].src->row(0) + run.base;
+        const float* water = first.water->row(0) + run.base;
+        switch (n) {
+        case 2:
+            warp_amounts_run<2>(src, water, out, water_after, fx, fy, run.x0, run.x1, stride);
+            break;
+        case 3:
+            warp_amounts_run<3>(src, water, out, water_after, fx, fy, run.x0, run.x1, stride);
+            break;
+        default:
+            warp_amounts_run<4>(src, water, out, water_after, fx, fy, run.x0, run.x1, stride);
+            break;
+        }
+    }
+}
+
 /// Row y of one job's warp: one function for all its runs (a call each had cost as much
 /// as a short run's vectors).
 INKPLAY_VECTOR_CLONES
@@ -354,6 +445,17 @@ std::vector<std::uint8_t> nonzero_rows(const std::vector<const Plane*>& planes)
     return rows;
 }
 
+namespace {
+
+/// Whether two amount jobs are warped by the same water and skip the same rows.
+bool shares_water(const WarpJob& a, const WarpJob& b)
+{
+    return a.water == b.water && a.water_after == b.water_after && a.reads_nonzero == b.reads_nonzero &&
+           a.src->stride() == b.src->stride();
+}
+
+} // namespace
+
 void warp(const std::vector<WarpJob>& jobs, const Sampler& s)
 {
     for (const WarpJob& job : jobs)
@@ -362,9 +464,19 @@ void warp(const std::vector<WarpJob>& jobs, const Sampler& s)
     const int h = s.height();
     parallel_for_index(size_t((h + kWarpBand - 1) / kWarpBand), [&](size_t band) {
         const int y0 = int(band) * kWarpBand, y1 = std::min(h, y0 + kWarpBand);
-        for (const WarpJob& job : jobs)
+        for (size_t j = 0; j < jobs.size();) {
+            // Amounts by the same water one after another: warped together (their
+            // water read once), else each job alone.
+            size_t e = j + 1;
+            while (jobs[j].water && e < jobs.size() && e - j < size_t(kAmountGroup) && shares_water(jobs[e], jobs[j]))
+                ++e;
             for (int y = y0; y < y1; ++y)
-                warp_job_row(job, s, y);
+                if (e - j > 1)
+                    warp_amounts_row(&jobs[j], int(e - j), s, y);
+                else
+                    warp_job_row(jobs[j], s, y);
+            j = e;
+        }
     });
 }
 

@@ -105,15 +105,31 @@ TEST_CASE("a_turning_zooming_warp_gives_at_every_site_the_bilinear_value_of_its_
     REQUIRE(lengths.count(-1) == 1); // some gathered
     REQUIRE(std::count_if(lengths.begin(), lengths.end(), [](int n) { return n > 16 && n % 16 != 0; }) > 3);
     REQUIRE(std::count_if(lengths.begin(), lengths.end(), [](int n) { return n > 0 && n < 16; }) > 3);
-    const image::Plane src = ramp_plane(w, h), water = ramp_plane(w, h), water_after = ramp_plane(w, h);
-    image::Plane plain(w, h), amount(w, h);
-    sim::warp({sim::WarpJob{&src, &plain, -3.f}, sim::WarpJob{&src, &amount, 0.f, &water, &water_after}}, s);
-    auto value = [&](int x, int y, bool per_water) {
+    // (three amounts by the same water: warped together, the water read once for them;
+    // somewhere the water after is 0)
+    const image::Plane src = ramp_plane(w, h), water = ramp_plane(w, h);
+    image::Plane water_after = ramp_plane(w, h);
+    for (int x = 0; x < w; x += 7)
+        water_after.at(x, h / 2) = 0.f;
+    std::vector<image::Plane> sources, amounts;
+    for (int k = 0; k < 3; ++k) {
+        sources.push_back(ramp_plane(w, h));
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                sources[k].at(x, y) *= 1.f + 0.37f * k;
+        amounts.emplace_back(w, h);
+    }
+    image::Plane plain(w, h);
+    std::vector<sim::WarpJob> jobs = {sim::WarpJob{&src, &plain, -3.f}};
+    for (int k = 0; k < 3; ++k)
+        jobs.push_back(sim::WarpJob{&sources[k], &amounts[k], 0.f, &water, &water_after});
+    sim::warp(jobs, s);
+    auto value = [&](const image::Plane& from, int x, int y, bool per_water) {
         const std::int32_t i = s.at.at(x, y);
         const int right = s.next.at(x, y) & 1, down = (s.next.at(x, y) >> 1) & 1;
         auto v = [&](int dx_, int dy_) {
-            const int sx = i % int(src.stride()) + dx_, sy = i / int(src.stride()) + dy_;
-            return per_water ? src.at(sx, sy) * water.at(sx, sy) : src.at(sx, sy);
+            const int sx = i % int(from.stride()) + dx_, sy = i / int(from.stride()) + dy_;
+            return per_water ? from.at(sx, sy) * water.at(sx, sy) : from.at(sx, sy);
         };
         const float a = v(0, 0), b = v(right, 0), c = v(0, down), d = v(right, down);
         const float fx = s.fx.at(x, y), fy = s.fy.at(x, y);
@@ -128,10 +144,13 @@ TEST_CASE("a_turning_zooming_warp_gives_at_every_site_the_bilinear_value_of_its_
                 continue;
             }
             ++read;
-            const float expected_amount = value(x, y, true) / water_after.at(x, y);
-            const float p = value(x, y, false);
+            const float p = value(src, x, y, false);
             wrong += std::memcmp(&plain.at(x, y), &p, sizeof(float)) != 0;
-            wrong += std::memcmp(&amount.at(x, y), &expected_amount, sizeof(float)) != 0;
+            for (int k = 0; k < 3; ++k) {
+                const float after = water_after.at(x, y);
+                const float expected = after > 0.f ? value(sources[k], x, y, true) / after : 0.f;
+                wrong += std::memcmp(&amounts[k].at(x, y), &expected, sizeof(float)) != 0;
+            }
         }
     CHECK(read > w * h / 2);
     CHECK(wrong == 0);
