@@ -258,59 +258,77 @@ namespace {
         out[x] = warp_amount_site(src, water, water_after, fx, fy, x, stride);
 }
 
-/// Up to kAmountGroup amounts warped by the same water, site x of a contiguous run: the
-/// water's four taps and its value after loaded once for all of them; each plane's
-/// value is warp_amount_site's, the same operations in the same order.
-constexpr int kAmountGroup = 4;
+/// The most planes a pass warps together (warp_group_row): a carry's groups.
+constexpr int kGroup = 6;
 
-template <int N>
-[[gnu::always_inline]] inline void warp_amounts_site(const float* const src[kAmountGroup], const float* water,
-                                                     float* const out[kAmountGroup], const float* water_after,
-                                                     const float* fx, const float* fy, int x, std::int32_t stride)
+/// Site x of a contiguous run for the N planes of a group: the fractions loaded once
+/// for all of them, and for amounts (Amount) the water's four taps and its value after
+/// too; each plane's value is warp_site's or warp_amount_site's, the same operations in
+/// the same order.
+template <int N, bool Amount>
+[[gnu::always_inline]] inline void warp_group_site(const float* const src[kGroup], const float* water,
+                                                   float* const out[kGroup], const float* water_after, const float* fx,
+                                                   const float* fy, int x, std::int32_t stride)
 {
-    const float wa = water[x], wb = water[x + 1], wc = water[x + stride], wd = water[x + stride + 1];
-    const float after = water_after[x], f = fx[x], g = fy[x];
-    auto plane = [&](const float* p, float* o) __attribute__((always_inline))
+    const float f = fx[x], g = fy[x];
+    float wa = 1.f, wb = 1.f, wc = 1.f, wd = 1.f, after = 1.f;
+    if constexpr (Amount) {
+        wa = water[x], wb = water[x + 1], wc = water[x + stride], wd = water[x + stride + 1];
+        after = water_after[x];
+    }
+    auto plane = [&](int k) __attribute__((always_inline))
     {
-        const float a = p[x] * wa, b = p[x + 1] * wb, c = p[x + stride] * wc, d = p[x + stride + 1] * wd;
-        const float top = a + f * (b - a), bottom = c + f * (d - c);
-        const float amount = top + g * (bottom - top);
-        o[x] = !(after > 0.f) ? 0.f : amount / after;
+        const float* p = src[k];
+        if constexpr (Amount) {
+            const float a = p[x] * wa, b = p[x + 1] * wb, c = p[x + stride] * wc, d = p[x + stride + 1] * wd;
+            const float top = a + f * (b - a), bottom = c + f * (d - c);
+            const float amount = top + g * (bottom - top);
+            out[k][x] = !(after > 0.f) ? 0.f : amount / after;
+        } else {
+            const float a = p[x], b = p[x + 1], c = p[x + stride], d = p[x + stride + 1];
+            const float top = a + f * (b - a), bottom = c + f * (d - c);
+            out[k][x] = top + g * (bottom - top);
+        }
     };
-    plane(src[0], out[0]);
+    plane(0);
     if constexpr (N > 1)
-        plane(src[1], out[1]);
+        plane(1);
     if constexpr (N > 2)
-        plane(src[2], out[2]);
+        plane(2);
     if constexpr (N > 3)
-        plane(src[3], out[3]);
+        plane(3);
+    if constexpr (N > 4)
+        plane(4);
+    if constexpr (N > 5)
+        plane(5);
 }
 
-template <int N>
-[[gnu::always_inline]] inline void
-warp_amounts_run(const float* const src[kAmountGroup], const float* water, float* const out[kAmountGroup],
-                 const float* water_after, const float* fx, const float* fy, int x0, int x1, std::int32_t stride)
+template <int N, bool Amount>
+[[gnu::always_inline]] inline void warp_group_run(const float* const src[kGroup], const float* water,
+                                                  float* const out[kGroup], const float* water_after, const float* fx,
+                                                  const float* fy, int x0, int x1, std::int32_t stride)
 {
     for (int k = 0; k < N; ++k)
         prefetch_two_rows_below(src[k], x0, x1, stride);
-    prefetch_two_rows_below(water, x0, x1, stride);
+    if constexpr (Amount)
+        prefetch_two_rows_below(water, x0, x1, stride);
     const RunVectors v = run_vectors(x0, x1);
 #pragma GCC ivdep
     for (int x = x0; x < v.end; ++x)
-        warp_amounts_site<N>(src, water, out, water_after, fx, fy, x, stride);
+        warp_group_site<N, Amount>(src, water, out, water_after, fx, fy, x, stride);
 #pragma GCC ivdep
     for (int x = v.tail; x < x1; ++x)
-        warp_amounts_site<N>(src, water, out, water_after, fx, fy, x, stride);
+        warp_group_site<N, Amount>(src, water, out, water_after, fx, fy, x, stride);
 }
 
-/// Row y of `n` (2 .. kAmountGroup) jobs that warp amounts by the same water (and skip
-/// the same rows): their contiguous runs in one pass (warp_amounts_run), the others
-/// plane by plane as warp_job_row does them.
-INKPLAY_VECTOR_CLONES
-void warp_amounts_row(const WarpJob* jobs, int n, const Sampler& s, int y)
+/// Row y of `n` (2 .. kGroup) jobs that warp alike (same_group: planes, or amounts by
+/// the same water, skipping the same rows): their contiguous runs in one pass
+/// (warp_group_run), the other sites plane by plane as warp_job_row does them.
+template <bool Amount>
+[[gnu::always_inline]] inline void warp_group_row(const WarpJob* jobs, int n, const Sampler& s, int y)
 {
     const WarpJob& first = jobs[0];
-    float* out[kAmountGroup] = {};
+    float* out[kGroup] = {};
     for (int k = 0; k < n; ++k)
         out[k] = jobs[k].dst->row(y);
     if (first.reads_nonzero && !(*first.reads_nonzero)[size_t(y)]) {
@@ -322,31 +340,53 @@ void warp_amounts_row(const WarpJob* jobs, int n, const Sampler& s, int y)
     const std::int32_t* at = s.at.row(y);
     const std::uint8_t* next = s.next.row(y);
     const auto stride = std::int32_t(first.src->stride());
-    const float* water_after = first.water_after->row(y);
+    const float* water_after = Amount ? first.water_after->row(y) : nullptr;
     for (std::uint32_t r = s.row_runs[size_t(y)]; r < s.row_runs[size_t(y) + 1]; ++r) {
         const Sampler::Run& run = s.runs[r];
+        const int x0 = run.x0, len = run.x1 - run.x0;
         if (!run.contiguous) {
             for (int k = 0; k < n; ++k)
-                warp_amount_row(jobs[k].src->row(0), first.water->row(0), out[k] + run.x0, water_after + run.x0,
-                                at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, run.x1 - run.x0, stride);
+                if constexpr (Amount)
+                    warp_amount_row(jobs[k].src->row(0), first.water->row(0), out[k] + x0, water_after + x0, at + x0,
+                                    fx + x0, fy + x0, next + x0, len, stride);
+                else
+                    warp_row(jobs[k].src->row(0), out[k] + x0, at + x0, fx + x0, fy + x0, next + x0, len, stride,
+                             jobs[k].fresh_value);
             continue;
         }
-        const float* src[kAmountGroup] = {};
+        const float* src[kGroup] = {};
         for (int k = 0; k < n; ++k)
             src[k] = jobs[k].src->row(0) + run.base;
-        const float* water = first.water->row(0) + run.base;
+        const float* water = Amount ? first.water->row(0) + run.base : nullptr;
         switch (n) {
         case 2:
-            warp_amounts_run<2>(src, water, out, water_after, fx, fy, run.x0, run.x1, stride);
+            warp_group_run<2, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
             break;
         case 3:
-            warp_amounts_run<3>(src, water, out, water_after, fx, fy, run.x0, run.x1, stride);
+            warp_group_run<3, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
+            break;
+        case 4:
+            warp_group_run<4, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
+            break;
+        case 5:
+            warp_group_run<5, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
             break;
         default:
-            warp_amounts_run<4>(src, water, out, water_after, fx, fy, run.x0, run.x1, stride);
+            warp_group_run<6, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
             break;
         }
     }
+}
+
+/// warp_group_row for either kind of job, in each of the kernel versions.
+INKPLAY_VECTOR_CLONES
+void warp_group_rows(const WarpJob* jobs, int n, const Sampler& s, int y0, int y1)
+{
+    for (int y = y0; y < y1; ++y)
+        if (jobs[0].water)
+            warp_group_row<true>(jobs, n, s, y);
+        else
+            warp_group_row<false>(jobs, n, s, y);
 }
 
 /// Row y of one job's warp: one function for all its runs (a call each had cost as much
@@ -447,8 +487,9 @@ std::vector<std::uint8_t> nonzero_rows(const std::vector<const Plane*>& planes)
 
 namespace {
 
-/// Whether two amount jobs are warped by the same water and skip the same rows.
-bool shares_water(const WarpJob& a, const WarpJob& b)
+/// Whether two jobs warp alike (warp_group_row): both planes, or both amounts by the
+/// same water, skipping the same rows.
+bool same_group(const WarpJob& a, const WarpJob& b)
 {
     return a.water == b.water && a.water_after == b.water_after && a.reads_nonzero == b.reads_nonzero &&
            a.src->stride() == b.src->stride();
@@ -465,15 +506,15 @@ void warp(const std::vector<WarpJob>& jobs, const Sampler& s)
     parallel_for_index(size_t((h + kWarpBand - 1) / kWarpBand), [&](size_t band) {
         const int y0 = int(band) * kWarpBand, y1 = std::min(h, y0 + kWarpBand);
         for (size_t j = 0; j < jobs.size();) {
-            // Amounts by the same water one after another: warped together (their
-            // water read once), else each job alone.
+            // Jobs that warp alike, one after another, warped together (the sampler's
+            // fractions, and an amount's water, read once for them), else alone.
             size_t e = j + 1;
-            while (jobs[j].water && e < jobs.size() && e - j < size_t(kAmountGroup) && shares_water(jobs[e], jobs[j]))
+            while (e < jobs.size() && e - j < size_t(kGroup) && same_group(jobs[e], jobs[j]))
                 ++e;
-            for (int y = y0; y < y1; ++y)
-                if (e - j > 1)
-                    warp_amounts_row(&jobs[j], int(e - j), s, y);
-                else
+            if (e - j > 1)
+                warp_group_rows(&jobs[j], int(e - j), s, y0, y1);
+            else
+                for (int y = y0; y < y1; ++y)
                     warp_job_row(jobs[j], s, y);
             j = e;
         }

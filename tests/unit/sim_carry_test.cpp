@@ -119,8 +119,9 @@ TEST_CASE("a_turning_zooming_warp_gives_at_every_site_the_bilinear_value_of_its_
                 sources[k].at(x, y) *= 1.f + 0.37f * k;
         amounts.emplace_back(w, h);
     }
-    image::Plane plain(w, h);
-    std::vector<sim::WarpJob> jobs = {sim::WarpJob{&src, &plain, -3.f}};
+    // (and two planes, with fresh values of their own: warped together too)
+    image::Plane plain(w, h), plain2(w, h);
+    std::vector<sim::WarpJob> jobs = {sim::WarpJob{&src, &plain, -3.f}, sim::WarpJob{&sources[1], &plain2, 7.f}};
     for (int k = 0; k < 3; ++k)
         jobs.push_back(sim::WarpJob{&sources[k], &amounts[k], 0.f, &water, &water_after});
     sim::warp(jobs, s);
@@ -141,11 +142,13 @@ TEST_CASE("a_turning_zooming_warp_gives_at_every_site_the_bilinear_value_of_its_
         for (int x = 0; x < w; ++x) {
             if (s.at.at(x, y) < 0) {
                 wrong += plain.at(x, y) != -3.f;
+                wrong += plain2.at(x, y) != 7.f;
                 continue;
             }
             ++read;
-            const float p = value(src, x, y, false);
+            const float p = value(src, x, y, false), p2 = value(sources[1], x, y, false);
             wrong += std::memcmp(&plain.at(x, y), &p, sizeof(float)) != 0;
+            wrong += std::memcmp(&plain2.at(x, y), &p2, sizeof(float)) != 0;
             for (int k = 0; k < 3; ++k) {
                 const float after = water_after.at(x, y);
                 const float expected = after > 0.f ? value(sources[k], x, y, true) / after : 0.f;
