@@ -321,21 +321,28 @@ template <int N, bool Amount>
         warp_group_site<N, Amount>(src, water, out, water_after, fx, fy, x, stride);
 }
 
-/// Row y of `n` (2 .. kGroup) jobs that warp alike (same_group: planes, or amounts by
-/// the same water, skipping the same rows): their contiguous runs in one pass
-/// (warp_group_run), the other sites plane by plane as warp_job_row does them.
+/// Row y of `count` (2 .. kGroup) jobs that warp alike (same_group: planes, or amounts
+/// by the same water): the rows a job skips filled with 0 as warp_job_row fills them,
+/// the others' contiguous runs in one pass (warp_group_run), their other sites plane
+/// by plane as warp_job_row does them.
 template <bool Amount>
-[[gnu::always_inline]] inline void warp_group_row(const WarpJob* jobs, int n, const Sampler& s, int y)
+[[gnu::always_inline]] inline void warp_group_row(const WarpJob* group, int count, const Sampler& s, int y)
 {
-    const WarpJob& first = jobs[0];
+    const WarpJob* jobs[kGroup] = {};
     float* out[kGroup] = {};
-    for (int k = 0; k < n; ++k)
-        out[k] = jobs[k].dst->row(y);
-    if (first.reads_nonzero && !(*first.reads_nonzero)[size_t(y)]) {
-        for (int k = 0; k < n; ++k)
-            std::fill(out[k], out[k] + s.width(), 0.f);
-        return;
+    int n = 0;
+    for (int k = 0; k < count; ++k) {
+        float* row = group[k].dst->row(y);
+        if (group[k].reads_nonzero && !(*group[k].reads_nonzero)[size_t(y)]) {
+            std::fill(row, row + s.width(), 0.f);
+            continue;
+        }
+        jobs[n] = &group[k];
+        out[n++] = row;
     }
+    if (n == 0)
+        return;
+    const WarpJob& first = *jobs[0];
     const float *fx = s.fx.row(y), *fy = s.fy.row(y);
     const std::int32_t* at = s.at.row(y);
     const std::uint8_t* next = s.next.row(y);
@@ -347,18 +354,21 @@ template <bool Amount>
         if (!run.contiguous) {
             for (int k = 0; k < n; ++k)
                 if constexpr (Amount)
-                    warp_amount_row(jobs[k].src->row(0), first.water->row(0), out[k] + x0, water_after + x0, at + x0,
+                    warp_amount_row(jobs[k]->src->row(0), first.water->row(0), out[k] + x0, water_after + x0, at + x0,
                                     fx + x0, fy + x0, next + x0, len, stride);
                 else
-                    warp_row(jobs[k].src->row(0), out[k] + x0, at + x0, fx + x0, fy + x0, next + x0, len, stride,
-                             jobs[k].fresh_value);
+                    warp_row(jobs[k]->src->row(0), out[k] + x0, at + x0, fx + x0, fy + x0, next + x0, len, stride,
+                             jobs[k]->fresh_value);
             continue;
         }
         const float* src[kGroup] = {};
         for (int k = 0; k < n; ++k)
-            src[k] = jobs[k].src->row(0) + run.base;
+            src[k] = jobs[k]->src->row(0) + run.base;
         const float* water = Amount ? first.water->row(0) + run.base : nullptr;
         switch (n) {
+        case 1:
+            warp_group_run<1, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
+            break;
         case 2:
             warp_group_run<2, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
             break;
@@ -488,11 +498,10 @@ std::vector<std::uint8_t> nonzero_rows(const std::vector<const Plane*>& planes)
 namespace {
 
 /// Whether two jobs warp alike (warp_group_row): both planes, or both amounts by the
-/// same water, skipping the same rows.
+/// same water.
 bool same_group(const WarpJob& a, const WarpJob& b)
 {
-    return a.water == b.water && a.water_after == b.water_after && a.reads_nonzero == b.reads_nonzero &&
-           a.src->stride() == b.src->stride();
+    return a.water == b.water && a.water_after == b.water_after && a.src->stride() == b.src->stride();
 }
 
 } // namespace
