@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 namespace inkplay::sim {
 
@@ -321,6 +322,18 @@ template <int N, bool Amount>
         warp_group_site<N, Amount>(src, water, out, water_after, fx, fy, x, stride);
 }
 
+/// warp_group_run for n planes (1 .. kGroup): the version compiled for K + 1 == n.
+template <bool Amount, int... K>
+[[gnu::always_inline]] inline void
+warp_group_run_of(int n, std::integer_sequence<int, K...>, const float* const src[kGroup], const float* water,
+                  float* const out[kGroup], const float* water_after, const float* fx, const float* fy, int x0, int x1,
+                  std::int32_t stride)
+{
+    (void)((n == K + 1 &&
+            (warp_group_run<K + 1, Amount>(src, water, out, water_after, fx, fy, x0, x1, stride), true)) ||
+           ...);
+}
+
 /// Row y of `count` (2 .. kGroup) jobs that warp alike (same_group: planes, or amounts
 /// by the same water): the rows a job skips filled with 0 as warp_job_row fills them,
 /// the others' contiguous runs in one pass (warp_group_run), their other sites plane
@@ -365,26 +378,8 @@ template <bool Amount>
         for (int k = 0; k < n; ++k)
             src[k] = jobs[k]->src->row(0) + run.base;
         const float* water = Amount ? first.water->row(0) + run.base : nullptr;
-        switch (n) {
-        case 1:
-            warp_group_run<1, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
-            break;
-        case 2:
-            warp_group_run<2, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
-            break;
-        case 3:
-            warp_group_run<3, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
-            break;
-        case 4:
-            warp_group_run<4, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
-            break;
-        case 5:
-            warp_group_run<5, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
-            break;
-        default:
-            warp_group_run<6, Amount>(src, water, out, water_after, fx, fy, x0, run.x1, stride);
-            break;
-        }
+        warp_group_run_of<Amount>(n, std::make_integer_sequence<int, kGroup>(), src, water, out, water_after, fx, fy,
+                                  x0, run.x1, stride);
     }
 }
 
