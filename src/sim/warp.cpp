@@ -178,7 +178,7 @@ void Sampler::find_runs(const std::vector<std::uint8_t>* redo)
 
 namespace {
 
-// The kernels of one row of a warp, inlined into warp_job_row (each of its versions).
+// The kernels of one row of a warp, inlined into warp_group_rows (each of its versions).
 
 [[gnu::always_inline]] inline void warp_row(const float* src, float* out, const std::int32_t* at, const float* fx,
                                             const float* fy, const std::uint8_t* next, int width, std::int32_t stride,
@@ -212,60 +212,14 @@ namespace {
     }
 }
 
-[[gnu::always_inline]] inline float warp_site(const float* src, const float* fx, const float* fy, int x,
-                                              std::int32_t stride)
-{
-    const float a = src[x], b = src[x + 1], c = src[x + stride], d = src[x + stride + 1];
-    const float top = a + fx[x] * (b - a), bottom = c + fx[x] * (d - c);
-    return top + fy[x] * (bottom - top);
-}
-
-/// A contiguous run: site x reads src[x + base], its right neighbour and the two below.
-[[gnu::always_inline]] inline void warp_run(const float* src, float* out, const float* fx, const float* fy, int x0,
-                                            int x1, std::int32_t stride)
-{
-    prefetch_two_rows_below(src, x0, x1, stride);
-    const RunVectors v = run_vectors(x0, x1);
-#pragma GCC ivdep
-    for (int x = x0; x < v.end; ++x)
-        out[x] = warp_site(src, fx, fy, x, stride);
-#pragma GCC ivdep
-    for (int x = v.tail; x < x1; ++x)
-        out[x] = warp_site(src, fx, fy, x, stride);
-}
-
-[[gnu::always_inline]] inline float warp_amount_site(const float* src, const float* water, const float* water_after,
-                                                     const float* fx, const float* fy, int x, std::int32_t stride)
-{
-    const float a = src[x] * water[x], b = src[x + 1] * water[x + 1];
-    const float c = src[x + stride] * water[x + stride], d = src[x + stride + 1] * water[x + stride + 1];
-    const float top = a + fx[x] * (b - a), bottom = c + fx[x] * (d - c);
-    const float amount = top + fy[x] * (bottom - top);
-    return !(water_after[x] > 0.f) ? 0.f : amount / water_after[x];
-}
-
-[[gnu::always_inline]] inline void warp_amount_run(const float* src, const float* water, float* out,
-                                                   const float* water_after, const float* fx, const float* fy, int x0,
-                                                   int x1, std::int32_t stride)
-{
-    prefetch_two_rows_below(src, x0, x1, stride);
-    prefetch_two_rows_below(water, x0, x1, stride);
-    const RunVectors v = run_vectors(x0, x1);
-#pragma GCC ivdep
-    for (int x = x0; x < v.end; ++x)
-        out[x] = warp_amount_site(src, water, water_after, fx, fy, x, stride);
-#pragma GCC ivdep
-    for (int x = v.tail; x < x1; ++x)
-        out[x] = warp_amount_site(src, water, water_after, fx, fy, x, stride);
-}
-
 /// The most planes a pass warps together (warp_group_row): a carry's groups.
 constexpr int kGroup = 6;
 
-/// Site x of a contiguous run for the N planes of a group: the fractions loaded once
-/// for all of them, and for amounts (Amount) the water's four taps and its value after
-/// too; each plane's value is warp_site's or warp_amount_site's, the same operations in
-/// the same order.
+/// Site x of a contiguous run (it reads its source at x + base, the one to its right
+/// and the two below) for the N planes of a group: the fractions loaded once for all of
+/// them, and for amounts (Amount) the water's four taps and its value after too; each
+/// plane's value is warp_row's or warp_amount_row's, the same operations in the same
+/// order.
 template <int N, bool Amount>
 [[gnu::always_inline]] inline void warp_group_site(const float* const src[kGroup], const float* water,
                                                    float* const out[kGroup], const float* water_after, const float* fx,
@@ -334,10 +288,11 @@ warp_group_run_of(int n, std::integer_sequence<int, K...>, const float* const sr
            ...);
 }
 
-/// Row y of `count` (2 .. kGroup) jobs that warp alike (same_group: planes, or amounts
-/// by the same water): the rows a job skips filled with 0 as warp_job_row fills them,
-/// the others' contiguous runs in one pass (warp_group_run), their other sites plane
-/// by plane as warp_job_row does them.
+/// Row y of `count` (1 .. kGroup) jobs that warp alike (same_group: planes, or amounts
+/// by the same water): a job that skips the row (WarpJob::reads_nonzero) has it filled
+/// with 0; the others' contiguous runs in one pass (warp_group_run: one function for
+/// all of a row's runs, a call each had cost as much as a short run's vectors), their
+/// other sites plane by plane (warp_row, warp_amount_row).
 template <bool Amount>
 [[gnu::always_inline]] inline void warp_group_row(const WarpJob* group, int count, const Sampler& s, int y)
 {
@@ -394,38 +349,8 @@ void warp_group_rows(const WarpJob* jobs, int n, const Sampler& s, int y0, int y
             warp_group_row<false>(jobs, n, s, y);
 }
 
-/// Row y of one job's warp: one function for all its runs (a call each had cost as much
-/// as a short run's vectors).
-INKPLAY_VECTOR_CLONES
-void warp_job_row(const WarpJob& job, const Sampler& s, int y)
-{
-    float* out = job.dst->row(y);
-    if (job.reads_nonzero && !(*job.reads_nonzero)[size_t(y)]) {
-        std::fill(out, out + s.width(), 0.f);
-        return;
-    }
-    const float *fx = s.fx.row(y), *fy = s.fy.row(y);
-    const std::int32_t* at = s.at.row(y);
-    const std::uint8_t* next = s.next.row(y);
-    const auto stride = std::int32_t(job.src->stride());
-    for (std::uint32_t r = s.row_runs[size_t(y)]; r < s.row_runs[size_t(y) + 1]; ++r) {
-        const Sampler::Run& run = s.runs[r];
-        const int n = run.x1 - run.x0;
-        if (run.contiguous && !job.water)
-            warp_run(job.src->row(0) + run.base, out, fx, fy, run.x0, run.x1, stride);
-        else if (run.contiguous)
-            warp_amount_run(job.src->row(0) + run.base, job.water->row(0) + run.base, out, job.water_after->row(y), fx,
-                            fy, run.x0, run.x1, stride);
-        else if (job.water)
-            warp_amount_row(job.src->row(0), job.water->row(0), out + run.x0, job.water_after->row(y) + run.x0,
-                            at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, n, stride);
-        else
-            warp_row(job.src->row(0), out + run.x0, at + run.x0, fx + run.x0, fy + run.x0, next + run.x0, n, stride,
-                     job.fresh_value);
-    }
-}
-
-/// Rows a task warps plane by plane (each plane's rows one stretch of memory).
+/// Rows a task warps, a group of planes at a time (each plane's rows one stretch of
+/// memory).
 constexpr int kWarpBand = 16;
 
 } // namespace
@@ -511,15 +436,11 @@ void warp(const std::vector<WarpJob>& jobs, const Sampler& s)
         const int y0 = int(band) * kWarpBand, y1 = std::min(h, y0 + kWarpBand);
         for (size_t j = 0; j < jobs.size();) {
             // Jobs that warp alike, one after another, warped together (the sampler's
-            // fractions, and an amount's water, read once for them), else alone.
+            // fractions, and an amount's water, read once for them).
             size_t e = j + 1;
             while (e < jobs.size() && e - j < size_t(kGroup) && same_group(jobs[e], jobs[j]))
                 ++e;
-            if (e - j > 1)
-                warp_group_rows(&jobs[j], int(e - j), s, y0, y1);
-            else
-                for (int y = y0; y < y1; ++y)
-                    warp_job_row(jobs[j], s, y);
+            warp_group_rows(&jobs[j], int(e - j), s, y0, y1);
             j = e;
         }
     });
