@@ -5,16 +5,16 @@
 
 #include "app/ink_params.h"
 #include "config/param_set.h"
+#include "io/checkpoint.h"
 #include "motion/vectors.h"
 #include "sim/carry.h"
-#include "sim/paper.h"
 #include "sim/palette_fit.h"
+#include "sim/paper.h"
 #include "sim/paper_blend.h"
 #include "sim/simulation.h"
 #include "sim/traffic.h"
 
 #include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/hash.h>
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/strutil.h>
 
@@ -148,27 +148,26 @@ sim::FrameVectors moving_vectors(int w, int h, double disc_x)
 
 /// The planes of `st` whose values `carry` changes: what a carry writes (the carry's
 /// vectors, handed over as the state's record of the motion, are moved in, not
-/// written). Found by hashing every plane before and after, on a copy.
-std::vector<const sim::Plane*> planes_a_carry_writes(const sim::State& st, const sim::Carry& carry)
+/// written: left out by their buffers). Found by hashing every plane before and after,
+/// on a copy.
+std::vector<const sim::Plane*> planes_a_carry_writes(const sim::State& st, sim::Carry carry)
 {
     auto hashes = [](const sim::State& s) {
-        std::vector<std::pair<std::string, unsigned long long>> out;
-        sim::for_each_plane(s, [&](const std::string& name, const sim::Plane& p) {
-            unsigned long long h = 1;
-            for (int y = 0; y < p.height(); ++y)
-                h = OIIO::xxhash::XXH64(p.row(y), size_t(p.width()) * sizeof(float), h);
-            out.emplace_back(name, h);
-        });
+        std::vector<unsigned long long> out;
+        sim::for_each_plane(s, [&](const std::string&, const sim::Plane& p) { out.push_back(io::plane_hash(p, 1)); });
         return out;
     };
+    const float* handed_over[] = {carry.dx.row(0), carry.dy.row(0)};
     sim::State carried = st;
-    sim::carry_state(carried, carry, sim::CarryRules{});
-    const auto before = hashes(st), after = hashes(carried);
+    sim::carry_state(carried, std::move(carry), sim::CarryRules{});
+    const std::vector<unsigned long long> before = hashes(st), after = hashes(carried);
+    std::vector<const float*> moved_in;
+    sim::for_each_plane(carried, [&](const std::string&, const sim::Plane& p) { moved_in.push_back(p.row(0)); });
     std::vector<const sim::Plane*> planes;
     size_t i = 0;
-    sim::for_each_plane(st, [&](const std::string& name, const sim::Plane& p) {
-        const bool handed_over = name == "carried.moved_x" || name == "carried.moved_y";
-        if (!handed_over && before[i].second != after[i].second)
+    sim::for_each_plane(st, [&](const std::string&, const sim::Plane& p) {
+        const bool handed = moved_in[i] == handed_over[0] || moved_in[i] == handed_over[1];
+        if (!handed && before[i] != after[i])
             planes.push_back(&p);
         ++i;
     });

@@ -64,17 +64,33 @@ std::string previous_checkpoint_name(const std::string& path)
     return path.substr(0, path.size() - ext.size()) + ".previous" + ext;
 }
 
+namespace {
+
+template <typename Plane> unsigned long long hash_rows(const Plane& plane, unsigned long long h)
+{
+    for (int y = 0; y < plane.height(); ++y)
+        h = OIIO::xxhash::XXH64(plane.row(y), size_t(plane.width()) * sizeof(*plane.row(y)), h);
+    return h;
+}
+
+} // namespace
+
+unsigned long long plane_hash(const image::Plane& plane, unsigned long long seed)
+{
+    return hash_rows(plane, seed);
+}
+unsigned long long plane_hash(const image::MaskPlane& plane, unsigned long long seed)
+{
+    return hash_rows(plane, seed);
+}
+
 std::string state_hash(const sim::State& st)
 {
-    // XXH64 (OIIO's) row by row, each row seeded with the hash so far: a few GB/s, so
-    // that a 4K state hashes well inside Slurm's KillWait.
+    // XXH64 row by row: a few GB/s, so that a 4K state hashes well inside Slurm's
+    // KillWait.
     unsigned long long h = 1771;
-    auto mix = [&](const auto& plane) {
-        for (int y = 0; y < plane.height(); ++y)
-            h = OIIO::xxhash::XXH64(plane.row(y), size_t(plane.width()) * sizeof(*plane.row(y)), h);
-    };
-    sim::for_each_plane(st, [&](const std::string&, const image::Plane& p) { mix(p); });
-    sim::for_each_mask(st, [&](const std::string&, const image::MaskPlane& p) { mix(p); });
+    sim::for_each_plane(st, [&](const std::string&, const image::Plane& p) { h = plane_hash(p, h); });
+    sim::for_each_mask(st, [&](const std::string&, const image::MaskPlane& p) { h = plane_hash(p, h); });
     const long long meta[] = {st.step, st.periodic ? 1 : 0, st.channels.pigments};
     h = OIIO::xxhash::XXH64(meta, sizeof meta, h);
     if (st.carried)

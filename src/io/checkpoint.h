@@ -41,7 +41,13 @@ std::optional<LoadedCheckpoint> load_newest_checkpoint(const std::string& path, 
 
 std::string previous_checkpoint_name(const std::string& path);
 
-/// A 64-bit FNV-1a hash of every plane's bytes, in a fixed order, as hex.
+/// XXH64 (OIIO's) of every plane's and mask's pixels, in a fixed order, with the step,
+/// the layout and the carried world map, as hex.
 std::string state_hash(const sim::State& state);
+
+/// XXH64 of one plane's pixels (not its row padding), row by row, each row seeded with
+/// the hash so far, from `seed`: state_hash's part for one plane.
+unsigned long long plane_hash(const image::Plane& plane, unsigned long long seed);
+unsigned long long plane_hash(const image::MaskPlane& plane, unsigned long long seed);
 
 }  // namespace inkplay::io
