@@ -143,7 +143,7 @@ void sample_row(const float* const texture[4], std::int32_t stride, int tw, int 
             paper_taps(px[b0 + j], py[b0 + j], tw, th, inv_tw, inv_th, stride, ia[j], ib[j], ic[j], id[j], f[j], g[j]);
 #pragma GCC ivdep
         for (int k = 0; k < n; ++k)
-            pair[k] = std::uint8_t(int(ib[k] == ia[k] + 1) & int(ic[k] == ia[k] + stride) & int(id[k] == ic[k] + 1));
+            pair[k] = std::uint8_t(int(ib[k] == ia[k] + 1) & int(ic[k] == ia[k] + stride)); // (then id = ic + 1)
         more[0] = 0;
 #pragma GCC ivdep
         for (int k = 1; k < n; ++k)
