@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "image/vector_clones.h"
+#include "sim/math.h"
 #include "sim/stream_link.h"
 
 #include <algorithm>
@@ -110,10 +111,9 @@ constexpr int kSampleBlock = 512;
 [[gnu::always_inline]] inline void sample_side_by_side(const float* const a[4], std::int32_t stride, const float* f,
                                                        const float* g, float* const o[4], int k)
 {
-    o[0][k] = bilinear(a[0][k], a[0][k + 1], a[0][k + stride], a[0][k + stride + 1], f[k], g[k]);
-    o[1][k] = bilinear(a[1][k], a[1][k + 1], a[1][k + stride], a[1][k + stride + 1], f[k], g[k]);
-    o[2][k] = bilinear(a[2][k], a[2][k + 1], a[2][k + stride], a[2][k + stride + 1], f[k], g[k]);
-    o[3][k] = bilinear(a[3][k], a[3][k + 1], a[3][k + stride], a[3][k + stride + 1], f[k], g[k]);
+    unrolled<4>([&](auto t) __attribute__((always_inline)) {
+        o[t][k] = bilinear(a[t][k], a[t][k + 1], a[t][k + stride], a[t][k + stride + 1], f[k], g[k]);
+    });
 }
 
 /// The four textures sampled along a row at the coordinates (px, py): bilinear,
@@ -171,14 +171,12 @@ void sample_row(const float* const texture[4], std::int32_t stride, int tw, int 
                 for (int k = v.tail; k < end; ++k)
                     sample_side_by_side(a, stride, f, g, o, k);
             } else {
-                const float *t0 = texture[0], *t1 = texture[1], *t2 = texture[2], *t3 = texture[3];
 #pragma GCC ivdep
-                for (int k = j; k < end; ++k) {
-                    o[0][k] = bilinear(t0[ia[k]], t0[ib[k]], t0[ic[k]], t0[id[k]], f[k], g[k]);
-                    o[1][k] = bilinear(t1[ia[k]], t1[ib[k]], t1[ic[k]], t1[id[k]], f[k], g[k]);
-                    o[2][k] = bilinear(t2[ia[k]], t2[ib[k]], t2[ic[k]], t2[id[k]], f[k], g[k]);
-                    o[3][k] = bilinear(t3[ia[k]], t3[ib[k]], t3[ic[k]], t3[id[k]], f[k], g[k]);
-                }
+                for (int k = j; k < end; ++k)
+                    unrolled<4>([&](auto t) __attribute__((always_inline)) {
+                        const float* tex = texture[t];
+                        o[t][k] = bilinear(tex[ia[k]], tex[ib[k]], tex[ic[k]], tex[id[k]], f[k], g[k]);
+                    });
             }
             j = end;
         }

@@ -1,10 +1,12 @@
 #pragma once
 /// \file math.h
-/// Scalar helpers with the GLSL meanings MoXi's equations are written in.
+/// Scalar helpers with the GLSL meanings MoXi's equations are written in, and the
+/// kernels' compile-time unrolling.
 
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <utility>
 
 namespace inkplay::sim {
 
@@ -25,6 +27,18 @@ inline float lerpf(float a, float b, float t) { return a + (b - a) * t; }
 [[gnu::always_inline]] inline float keep_if(bool c, float a)
 {
     return std::bit_cast<float>(std::bit_cast<std::uint32_t>(a) & (0u - std::uint32_t(c)));
+}
+
+/// f(k) for k = 0 .. N-1, each k a compile-time constant (std::integral_constant):
+/// an unrolled loop that the vectoriser sees as straight-line code (a loop inside
+/// the loop it vectorises, or a branch, would keep that loop scalar).
+template <int N, typename F> [[gnu::always_inline]] inline void unrolled(F&& f)
+{
+    [&]<int... K>(std::integer_sequence<int, K...>) __attribute__((always_inline))
+    {
+        (f(std::integral_constant<int, K>{}), ...);
+    }
+    (std::make_integer_sequence<int, N>{});
 }
 
 /// GLSL smoothstep; an empty edge range (e0 == e1) is a step at e0.

@@ -231,7 +231,7 @@ template <int N, bool Amount>
         wa = water[x], wb = water[x + 1], wc = water[x + stride], wd = water[x + stride + 1];
         after = water_after[x];
     }
-    auto plane = [&](int k) __attribute__((always_inline))
+    auto plane = [&](auto k) __attribute__((always_inline))
     {
         const float* p = src[k];
         if constexpr (Amount) {
@@ -245,17 +245,7 @@ template <int N, bool Amount>
             out[k][x] = top + g * (bottom - top);
         }
     };
-    plane(0);
-    if constexpr (N > 1)
-        plane(1);
-    if constexpr (N > 2)
-        plane(2);
-    if constexpr (N > 3)
-        plane(3);
-    if constexpr (N > 4)
-        plane(4);
-    if constexpr (N > 5)
-        plane(5);
+    unrolled<N>(plane);
 }
 
 template <int N, bool Amount>

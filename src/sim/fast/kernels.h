@@ -45,16 +45,6 @@ inline constexpr Channels kPaletteOfThree{3, false};
 inline constexpr int kDefaultConstituents = kDefaultChannels.count();
 inline constexpr int kPaletteConstituents = kPaletteOfThree.count();
 
-/// f(k) for k = 0 .. N-1, each k a compile-time constant (std::integral_constant):
-/// an unrolled loop that the vectoriser sees as straight-line code (a loop inside
-/// the loop it vectorises, or a branch, would keep that loop scalar).
-template <int N, typename F> [[gnu::always_inline]] inline void unrolled(F&& f)
-{
-    [&]<int... K>(std::integer_sequence<int, K...>) __attribute__((always_inline)) {
-        (f(std::integral_constant<int, K>{}), ...);
-    }(std::make_integer_sequence<int, N>{});
-}
-
 /// f(c) for each constituent c < NC, c a compile-time constant.
 template <int NC, typename F> [[gnu::always_inline]] inline void each_constituent(F&& f) { unrolled<NC>(f); }
 
