@@ -174,11 +174,62 @@ std::vector<const sim::Plane*> planes_a_carry_writes(const sim::State& st, sim::
     return planes;
 }
 
+/// The arithmetic of a carry's warps with their planes in the cache: `planes` planes
+/// warped as plain planes (a carry warps its pigments as amounts, which cost more) by
+/// 32 rows from the middle of the vectors `v` (the turning camera and the disc's rim),
+/// small enough that their sources and results stay in the last-level cache. A site
+/// that would read outside the band, or its last row or column, reads inside them
+/// instead (every site reads its pair of taps, as a frame's inner sites do). What a
+/// carry folded into the step's kernels would still compute: the bound a fold has to
+/// beat (docs/performance.md, "Moving shots").
+class WarpsInCache {
+  public:
+    WarpsInCache(const sim::FrameVectors& v, size_t planes) : m_sampler(band(v.primary.dx, v.primary.dy))
+    {
+        for (size_t i = 0; i < planes; ++i) {
+            m_sources.emplace_back(m_sampler.width(), kRows);
+            m_sources.back().fill(0.25f + 0.01f * float(i));
+            m_results.emplace_back(m_sampler.width(), kRows);
+        }
+        for (size_t i = 0; i < planes; ++i)
+            m_jobs.push_back({&m_sources[i], &m_results[i]});
+    }
+    WarpsInCache(const WarpsInCache&) = delete;
+    WarpsInCache& operator=(const WarpsInCache&) = delete;
+
+    /// The warps done `times` over: seconds a site, each time.
+    double seconds_a_site(int times) const
+    {
+        const auto t0 = Clock::now();
+        for (int i = 0; i < times; ++i)
+            sim::warp(m_jobs, m_sampler);
+        return seconds_since(t0) / times / (double(m_sampler.width()) * kRows);
+    }
+
+  private:
+    static constexpr int kRows = 32;
+    static sim::Sampler band(const sim::Plane& vx, const sim::Plane& vy)
+    {
+        const int w = vx.width(), y0 = vx.height() / 2 - kRows / 2;
+        sim::Plane dx(w, kRows), dy(w, kRows);
+        for (int y = 0; y < kRows; ++y)
+            for (int x = 0; x < w; ++x) {
+                dx.at(x, y) = std::clamp(float(x) + vx.at(x, y0 + y), 0.f, float(w - 2)) - float(x);
+                dy.at(x, y) = std::clamp(float(y) + vy.at(x, y0 + y), 0.f, float(kRows - 2)) - float(y);
+            }
+        return sim::Sampler(dx, dy, sim::MaskPlane());
+    }
+    sim::Sampler m_sampler;
+    std::vector<sim::Plane> m_sources, m_results;
+    std::vector<sim::WarpJob> m_jobs;
+};
+
 /// Temporal follow's transport between two frames of an HD shot: the carry computed from
 /// both frames' vectors (motion/vectors.h), the state and the paper carried
 /// (sim/carry.h), in fully wet steps measured here; for a fully wet state (the worst
 /// case) and one wet over a tenth of the frame (stroke10's ellipse: the rows its water
-/// does not reach carry only the ink, the fixture and the paper).
+/// does not reach carry only the ink, the fixture and the paper); and two bounds, a
+/// plain copy of the planes a carry writes and their warps in the cache.
 std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
 {
     sim::Simulation sim = wet_simulation(w, h, [](int, int) { return true; });
@@ -202,8 +253,10 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
     std::vector<sim::Plane> copies;
     for (const sim::Plane* p : written)
         copies.emplace_back(p->width(), p->height(), sim::Plane::Uninitialized{});
-    std::vector<double> steps, finds, transports, partlies, plain_copies;
-    std::vector<double> find_steps, transport_steps, both_steps, partly_steps, partly_both_steps, copy_steps;
+    const WarpsInCache cached_warps(now, written.size());
+    std::vector<double> steps, finds, transports, partlies, plain_copies, cached_warps_a_site;
+    std::vector<double> find_steps, transport_steps, both_steps, partly_steps, partly_both_steps, copy_steps,
+        cached_warp_steps;
     for (int r = 0; r <= (quick ? 3 : 9); ++r) { // (the first a warm-up)
         auto t0 = Clock::now();
         sim.step();
@@ -224,9 +277,11 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
                 std::copy(written[i]->row(y), written[i]->row(y) + w, copies[i].row(y));
         });
         const double copy_time = seconds_since(t0);
+        const double cached_warp = cached_warps.seconds_a_site(quick ? 2 : 20);
         if (r == 0)
             continue;
         plain_copies.push_back(copy_time), copy_steps.push_back(copy_time / step);
+        cached_warps_a_site.push_back(cached_warp), cached_warp_steps.push_back(cached_warp * w * h / step);
         steps.push_back(step), finds.push_back(find), transports.push_back(transport), partlies.push_back(partly);
         find_steps.push_back(find / step), transport_steps.push_back(transport / step);
         both_steps.push_back((find + transport) / step), partly_steps.push_back(partly / step);
@@ -254,6 +309,13 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
         "transport pass can take)",
         written.size(), 1e3 * median(plain_copies), median(copy_steps));
     results.push_back(floor);
+    const double cached_warp = median(cached_warps_a_site);
+    Result cached = make("follow", w, h, threads, cached_warp * w * h, 0);
+    cached.note = OIIO::Strutil::fmt::format(
+        "  (the warps of {} plain planes in the cache, 32 rows: {:.2f} ns a site = {:.2f} fully wet steps, the least a "
+        "carry folded into the step would add)",
+        written.size(), 1e9 * cached_warp, median(cached_warp_steps));
+    results.push_back(cached);
     return results;
 }
 

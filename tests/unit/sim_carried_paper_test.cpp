@@ -36,29 +36,25 @@ float periodic_bilinear(const image::Plane& t, float px, float py)
     return top + g * (bottom - top);
 }
 
-} // namespace
-
-TEST_CASE("the_carried_paper_is_sampled_at_every_site_as_its_own_periodic_taps_give")
+/// The sites whose sampled value, of any of the four textures (tw x th) sampled on a
+/// w x h canvas at the coordinates of a camera turning by `angle` and zooming by
+/// `zoom`, is not its own periodic bilinear value; with `mixed`, a stretch of jittered
+/// coordinates (gathered) and one of whole numbers (fractions 0) too.
+int sites_off_their_taps(int tw, int th, int w, int h, float angle, float zoom, bool mixed)
 {
-    // Textures smaller than the canvas, so that rows wrap around them; a row longer than
-    // the sampler's blocks; coordinates of a turning, zooming camera (runs side by side,
-    // broken where a zoom skips or repeats a texel), then a stretch of jittered ones
-    // (gathered), then whole numbers (fractions 0), all crossing 0 into negative ones.
-    const int tw = 97, th = 61, w = 1300, h = 23;
     sim::PaperTextures paper{texture(tw, th, 0.f), texture(tw, th, 1.f), texture(tw, th, 2.f), texture(tw, th, 3.f)};
     sim::Carried c;
     c.paper_x = image::Plane(w, h);
     c.paper_y = image::Plane(w, h);
     c.fade = image::Plane(w, h); // (nothing fading in)
-    const float angle = 0.03f, zoom = 1.07f;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             float px = zoom * (std::cos(angle) * x - std::sin(angle) * y) - 200.f;
             float py = zoom * (std::sin(angle) * x + std::cos(angle) * y) - 30.5f;
-            if (x >= 700 && x < 900) {
+            if (mixed && x >= 700 && x < 900) {
                 px += 2.5f * std::sin(1.7f * x * (y + 1)); // (not side by side)
                 py += 1.5f * std::cos(2.3f * x + y);
-            } else if (x >= 1100) {
+            } else if (mixed && x >= 1100) {
                 px = float(x - 1150);
                 py = float(y - 10);
             }
@@ -75,5 +71,19 @@ TEST_CASE("the_carried_paper_is_sampled_at_every_site_as_its_own_periodic_taps_g
                 const float want = periodic_bilinear(*source[t], c.paper_x.at(x, y), c.paper_y.at(x, y));
                 wrong += std::memcmp(&want, &out[t].at(x, y), sizeof want) != 0;
             }
-    CHECK(wrong == 0);
+    return wrong;
+}
+
+} // namespace
+
+TEST_CASE("the_carried_paper_is_sampled_at_every_site_as_its_own_periodic_taps_give")
+{
+    // Textures smaller than the canvas, so that rows wrap around them; a row longer than
+    // the sampler's blocks; coordinates of a turning, zooming camera (runs side by side,
+    // broken where a zoom skips or repeats a texel), then a stretch of jittered ones
+    // (gathered), then whole numbers (fractions 0), all crossing 0 into negative ones.
+    CHECK(sites_off_their_taps(97, 61, 1300, 23, 0.03f, 1.07f, true) == 0);
+    // A slow turn and zoom on a wider texture: runs side by side of hundreds of sites
+    // (many vectors each), ending at a wrap or at a block's end.
+    CHECK(sites_off_their_taps(301, 61, 1300, 23, 0.001f, 1.002f, false) == 0);
 }

@@ -84,27 +84,13 @@ TEST_CASE("a_zero_offset_warp_gives_every_value_back_bit_for_bit")
     CHECK(same_bits(src, dst));
 }
 
-TEST_CASE("a_turning_zooming_warp_gives_at_every_site_the_bilinear_value_of_its_own_taps")
+namespace {
+
+/// Warps two planes and three amounts by `s` together and counts the sites whose value
+/// is not exactly the bilinear mix of the four values its sampler names, as a + f (b -
+/// a) (for an amount, of the amounts per unit of water, divided by the water after).
+int sites_off_their_taps(const sim::Sampler& s, int w, int h)
 {
-    // A camera turning and zooming: rows break into runs of every length (the vector
-    // runs, their overlapping last vectors, runs shorter than a vector, gathered sites),
-    // and each site must still get exactly the bilinear mix of the four values its
-    // sampler names, as a + f (b - a), for a plane and for an amount per unit of water.
-    const int w = 203, h = 61;
-    sim::Plane dx(w, h), dy(w, h);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const float cx = x - w / 2.f, cy = y - h / 2.f;
-            dx.at(x, y) = 1.031f * (0.998f * cx - 0.061f * cy) - cx - 2.3f;
-            dy.at(x, y) = 1.031f * (0.061f * cx + 0.998f * cy) - cy + 0.4f;
-        }
-    const sim::Sampler s(dx, dy, image::MaskPlane());
-    std::set<int> lengths;
-    for (const sim::Sampler::Run& run : s.runs)
-        lengths.insert(run.contiguous ? run.x1 - run.x0 : -1);
-    REQUIRE(lengths.count(-1) == 1); // some gathered
-    REQUIRE(std::count_if(lengths.begin(), lengths.end(), [](int n) { return n > 16 && n % 16 != 0; }) > 3);
-    REQUIRE(std::count_if(lengths.begin(), lengths.end(), [](int n) { return n > 0 && n < 16; }) > 3);
     // (three amounts by the same water: warped together, the water read once for them;
     // somewhere the water after is 0)
     const image::Plane src = ramp_plane(w, h), water = ramp_plane(w, h);
@@ -156,7 +142,60 @@ TEST_CASE("a_turning_zooming_warp_gives_at_every_site_the_bilinear_value_of_its_
             }
         }
     CHECK(read > w * h / 2);
-    CHECK(wrong == 0);
+    return wrong;
+}
+
+/// The vectors of a camera turning (by the angle whose cosine and sine are `cos_a`,
+/// `sin_a`) and zooming by `zoom` about the centre, panning by (2.3, -0.4).
+std::pair<sim::Plane, sim::Plane> turning_zooming(int w, int h, float cos_a, float sin_a, float zoom)
+{
+    sim::Plane dx(w, h), dy(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float cx = x - w / 2.f, cy = y - h / 2.f;
+            dx.at(x, y) = zoom * (cos_a * cx - sin_a * cy) - cx - 2.3f;
+            dy.at(x, y) = zoom * (sin_a * cx + cos_a * cy) - cy + 0.4f;
+        }
+    return {std::move(dx), std::move(dy)};
+}
+
+/// The lengths of a sampler's contiguous runs (-1 for any other run).
+std::set<int> run_lengths(const sim::Sampler& s)
+{
+    std::set<int> lengths;
+    for (const sim::Sampler::Run& run : s.runs)
+        lengths.insert(run.contiguous ? run.x1 - run.x0 : -1);
+    return lengths;
+}
+
+} // namespace
+
+TEST_CASE("a_turning_zooming_warp_gives_at_every_site_the_bilinear_value_of_its_own_taps")
+{
+    // A camera turning and zooming: rows break into runs of every length (the vector
+    // runs, their overlapping last vectors, runs shorter than a vector, gathered sites),
+    // and each site must still get exactly the bilinear mix of the four values its
+    // sampler names, for a plane and for an amount per unit of water.
+    const int w = 203, h = 61;
+    const auto [dx, dy] = turning_zooming(w, h, 0.998f, 0.061f, 1.031f);
+    const sim::Sampler s(dx, dy, image::MaskPlane());
+    const std::set<int> lengths = run_lengths(s);
+    REQUIRE(lengths.count(-1) == 1); // some gathered
+    REQUIRE(std::count_if(lengths.begin(), lengths.end(), [](int n) { return n > 16 && n % 16 != 0; }) > 3);
+    REQUIRE(std::count_if(lengths.begin(), lengths.end(), [](int n) { return n > 0 && n < 16; }) > 3);
+    CHECK(sites_off_their_taps(s, w, h) == 0);
+}
+
+TEST_CASE("a_slowly_turning_warps_long_runs_give_every_site_the_bilinear_value_of_its_own_taps")
+{
+    // Runs of many vectors (a slow turn and zoom): each run's vectors, then its last one
+    // overlapping the one before, must give every site the same bits as its own taps.
+    const int w = 397, h = 45;
+    const auto [dx, dy] = turning_zooming(w, h, 1.f, 0.004f, 1.002f);
+    const sim::Sampler s(dx, dy, image::MaskPlane());
+    const std::set<int> lengths = run_lengths(s);
+    REQUIRE(std::count_if(lengths.begin(), lengths.end(), [](int n) { return n >= 64 && n % 16 != 0; }) > 3);
+    CHECK(sites_off_their_taps(s, w, h) == 0);
 }
 
 TEST_CASE("a_samplers_runs_split_each_row_as_a_site_by_site_scan_does")
