@@ -39,7 +39,7 @@ def thread_cpus(pid):
     for tid in os.listdir("/proc/%d/task" % pid):
         try:
             status = open("/proc/%d/task/%s/status" % (pid, tid)).read()
-        except FileNotFoundError:  # a thread that just ended
+        except (FileNotFoundError, ProcessLookupError):  # a thread that just ended (ENOENT, or ESRCH while it goes)
             continue
         masks.append(re.search(r"Cpus_allowed_list:\s*(\S+)", status).group(1))
     return masks
@@ -62,7 +62,7 @@ def test_an_openmp_binding_in_the_environment_leaves_the_run_every_cpu(tmp, vari
     while time.time() < deadline and p.poll() is None:
         try:
             sample = thread_cpus(p.pid)
-        except FileNotFoundError:  # it has just ended
+        except (FileNotFoundError, ProcessLookupError):  # it has just ended
             break
         if len(sample) >= len(masks):
             masks = sample
