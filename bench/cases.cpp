@@ -176,7 +176,7 @@ std::vector<const sim::Plane*> planes_a_carry_writes(const sim::State& st, sim::
 
 /// The arithmetic of a carry's warps with their planes in the cache: `planes` planes
 /// warped as plain planes (a carry warps its pigments as amounts, which cost more) by
-/// 32 rows from the middle of the vectors `v` (the turning camera and the disc's rim),
+/// kRows rows from the middle of the vectors `v` (the turning camera and the disc's rim),
 /// small enough that their sources and results stay in the last-level cache. A site
 /// that would read outside the band, or its last row or column, reads inside them
 /// instead (every site reads its pair of taps, as a frame's inner sites do). What a
@@ -184,6 +184,7 @@ std::vector<const sim::Plane*> planes_a_carry_writes(const sim::State& st, sim::
 /// beat (docs/performance.md, "Moving shots").
 class WarpsInCache {
   public:
+    static constexpr int kRows = 32; ///< the band's rows
     WarpsInCache(const sim::FrameVectors& v, size_t planes) : m_sampler(band(v.primary.dx, v.primary.dy))
     {
         for (size_t i = 0; i < planes; ++i) {
@@ -207,7 +208,6 @@ class WarpsInCache {
     }
 
   private:
-    static constexpr int kRows = 32;
     static sim::Sampler band(const sim::Plane& vx, const sim::Plane& vy)
     {
         const int w = vx.width(), y0 = vx.height() / 2 - kRows / 2;
@@ -312,9 +312,9 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
     const double cached_warp = median(cached_warps_a_site);
     Result cached = make("follow", w, h, threads, cached_warp * w * h, 0);
     cached.note = OIIO::Strutil::fmt::format(
-        "  (the warps of {} plain planes in the cache, 32 rows: {:.2f} ns a site = {:.2f} fully wet steps, the least a "
+        "  (the warps of {} plain planes in the cache, {} rows: {:.2f} ns a site = {:.2f} fully wet steps, the least a "
         "carry folded into the step would add)",
-        written.size(), 1e9 * cached_warp, median(cached_warp_steps));
+        written.size(), WarpsInCache::kRows, 1e9 * cached_warp, median(cached_warp_steps));
     results.push_back(cached);
     return results;
 }
