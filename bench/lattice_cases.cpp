@@ -87,6 +87,7 @@ Stepper lbm_stepper(int w, int h)
     st.pinned.fill(0);
     if (g_reference)
         lbm->scratch.need_lattice(w, h);
+    lbm->scratch.transport.need(w, h);  // (streaming records the links' water for the transport)
     // The fast path's passes must see the same bands: fixed ones, whole rows of 16.
     for (int y = 0; y < h; y += 16) {
         sim::fast::TileRow band;
@@ -133,7 +134,7 @@ Stepper lbm_stepper(int w, int h)
                     });
                     const auto lattice = sim::fast::streamed_lattice(st);
                     for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
-                        sim::fast::stream_band(st, p, lattice, st.rho_prev, band, &b, false);
+                        sim::fast::stream_band(st, lbm->scratch.transport.flux, p, lattice, st.rho_prev, band, &b, false);
                     });
                     for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
                         sim::fast::macroscopic(st, lattice, st.rho_prev, p, sim::fast::last_row(band.tiles[0]), b);

@@ -34,6 +34,7 @@ sim::InkParams ink_params(const config::ParamSet& ps)
     p.epsilon_relief = r("epsilonRelief");
     p.pf_back_distribution = r("pfBackDistribution");
     p.gamma = r("gamma");
+    p.pigment_diffusion = r("pigmentDiffusion");
     p.varsigma = r("varsigma");
     p.eta = r("eta");
     p.mu = r("mu");

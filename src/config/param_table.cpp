@@ -163,7 +163,14 @@ std::vector<ParamDef> make_table()
              "1)); unless set, 0 with a palette of granulating pigments (they show the relief by settling in its valleys)",
              "the peaks dry first and draw pigment to them: the paper shows in the dried ink (texture ~0.1)"),
         // --- Pigment ---
-        real("pfBackDistribution", "2.5", closed(0, 8), pig, "thesis: scale of the back-trace distance of pigment advection"),
+        real("pfBackDistribution", "2.5", closed(0, 8), pig,
+             "thesis: scale of the back-trace distance of pigment advection; the conservative transport carries "
+             "pigment with the water that crosses each link and has no back trace, so it is read and has no effect "
+             "(docs/model.md, \"Conservative transport\")"),
+        real("pigmentDiffusion", "0.2", closed(0, 0.25, "explicit diffusion on the lattice is stable and keeps "
+             "amounts non-negative only up to about 0.3"), pig,
+             "diffusivity of pigment in the water, sites^2 per step (between wet sites only; conserved)",
+             "spreads what the drying edge gathers over a band a few sites wide, instead of one black site"),
         real("gamma", "0.1", closed(0, 1), pig, "hindrance in fast flow: pf = lerp(pf*, pf, gamma*)",
              "pigment follows moving water almost fully: it reaches the front, where it darkens"),
         real("varsigma", "0.01", Range{0, 10, true, false, {}}, pig, "speed at which hindrance reaches gamma",

@@ -19,6 +19,12 @@
 
 namespace inkplay::io {
 
+namespace {
+/// The pigment transport a checkpoint's state was made by (docs/model.md,
+/// "Conservative transport"): a state of another one is refused.
+constexpr const char* kTransport = "conservative-links";
+}  // namespace
+
 namespace fs = OIIO::Filesystem;
 using OIIO::Strutil::fmt::format;
 
@@ -149,6 +155,11 @@ std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path)
     const OIIO::ImageSpec spec = in->spec();
     if (spec.get_string_attribute("inkplay:kind") != "checkpoint")
         invalid(path, "not written by inkplay --checkpoint-every");
+    if (spec.get_string_attribute("inkplay:transport") != kTransport)
+        throw Error(ErrorKind::input_corrupt,
+                    path + ": written by an InkPlay whose pigment transport did not conserve pigment (a back trace); "
+                           "resuming it would finish the shot with another transport than it started with: render "
+                           "the shot again from its first frame");
     // The metadata as numbers, or the checkpoint is invalid (not an exception that
     // would skip the fallback to the previous one).
     auto number = [&](const char* key) {

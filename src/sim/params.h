@@ -37,6 +37,7 @@ struct InkParams {
     // Pigment advection (thesis eq. 14-15, MoXi hindrance)
     float pf_back_distribution = 0;
     float gamma = 0;
+    float pigment_diffusion = 0;  ///< sites^2 per step (transport.h)
     float varsigma = 0;
     // Fixture (MoXi)
     float eta = 0;

@@ -6,6 +6,7 @@
 /// same bits. Simulation::step() runs them in order over the tiles that have water
 /// near them (see simulation.h).
 
+#include "sim/link_flux.h"
 #include "sim/params.h"
 #include "sim/stamp.h"
 #include "sim/state.h"
@@ -28,6 +29,7 @@ struct Tile {
 struct Scratch {
     std::array<Plane, d2q9::q> f;
     std::vector<Plane> pf;
+    TransportScratch transport;  ///< the links' water (streaming writes it) and the pigment shares
     void need_lattice(int width, int height);                    ///< allocates f, once
     void need_pigment(int width, int height, Channels channels);  ///< allocates pf, once
 };
@@ -60,17 +62,14 @@ void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity_fi
 void blocking(State& st, const InkParams& p, Tile tile);
 /// 4. BGK collision in place with psi (eq. 1, 11, 12).
 void collide(State& st, const InkParams& p, Tile tile);
-/// 5. Streaming with partial bounce-back (eq. 9) into scratch.f.
+/// 5. Streaming with partial bounce-back (eq. 9) into scratch.f; the water each owned
+/// link carried into scratch.transport.flux (link_flux.h).
 void stream(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
 /// 6. Macroscopic update from st.f: rho, u, evaporation (surface and boundary, into
 /// st.evaporated), speed clamp. The boundary's exposure reads rho_prev (the rho the
 /// flow phases started from) of the neighbours.
 void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books);
-/// 7. Pigment advection (eq. 14-15 and MoXi's hindrance) into scratch.pf.
-void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
-/// 8. Fixture (MoXi): flow pigment settles as the water leaves; then a palette's
-/// pigments settle and lift by their own rates (pigment_exchange.h).
-void fixture(State& st, const InkParams& p, Tile tile);
+/// 7-8. Pigment transport and the fixture: transport.h.
 /// The fraction of the pigment in play at a site that settles this step (MoXi's
 /// procedure, and the pigment of a drying film).
 float fixture_rate(float rho_prev, float rho, float glue, float evaporated, const InkParams& p);

@@ -3,6 +3,7 @@
 #include "common/error.h"
 #include "sim/fast/kernels.h"
 #include "sim/site_params.h"
+#include "sim/transport.h"
 
 #include <cstdio>
 #include <string>
@@ -66,9 +67,6 @@ void Simulation::set_tiling(int tile_width, int tile_height, bool skip_dry)
                                std::min(h, (ty + 1) * tile_height)});
         }
     m_books.assign(m_tiles.size(), {});
-    m_row_edges.clear();  // the advected first and last rows of every tile row (in-place advection)
-    for (int c = 0; c < m_state.channels.count(); ++c)
-        m_row_edges.emplace_back(w, 2 * m_tiles_y, Plane::Uninitialized{});
     m_skip_dry = skip_dry;
     m_rescan = true;
 }
@@ -247,26 +245,32 @@ void Simulation::reference_phases()
     const InkParams& p = m_params;
     for_tiles(m_active, [&](Tile tile, TileBooks&) { blocking(st, p, tile); });
     for_tiles(m_active, [&](Tile tile, TileBooks&) { collide(st, p, tile); });
+    m_scratch.transport.need(st.width(), st.height());
     for_tiles(m_active, [&](Tile tile, TileBooks&) { stream(st, p, m_scratch, tile); });
     std::swap(st.f, m_scratch.f);
     for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, tile, books); });
     check_divergence();
-    m_scratch.need_pigment(m_state.width(), m_state.height(), m_state.channels);
-    for_tiles(m_active, [&](Tile tile, TileBooks&) { advect(st, p, m_scratch, tile); });
+    transport();
+}
+
+void Simulation::transport()
+{
+    // Two passes: every site's share first, which its neighbours' transport reads.
+    State& st = m_state;
+    m_scratch.need_pigment(st.width(), st.height(), st.channels);
+    for_tiles(m_active, [&](Tile tile, TileBooks&) { pigment_share(st, m_params, m_scratch.transport, tile); });
+    for_tiles(m_active, [&](Tile tile, TileBooks&) {
+        transport_and_settle(st, m_params, m_scratch.transport, m_scratch.pf, tile);
+    });
     std::swap(st.pf, m_scratch.pf);
-    for_tiles(m_active, [&](Tile tile, TileBooks&) { fixture(st, p, tile); });
 }
 
 void Simulation::fused_phases()
 {
-    // The same phases, fast kernels, in fewer passes: a pass runs one phase after
-    // another on a tile while its planes are in cache. That is safe where no phase of
-    // the pair reads, on a neighbouring tile, a plane the other writes: collide writes
-    // only its own f, which blocking never reads; fixture only its own advected pf,
-    // px, h and rho_trim, which advection never reads. Blocking, collision, streaming
+    // The same phases, fast kernels, in fewer passes: blocking, collision, streaming
     // (in place, link by link) and the macroscopic update sweep a tile row at a time,
-    // row by row (fast::stream_band); advection and fixture too, in place where they can
-    // (fast::advect_fixture_in_place). Same bits.
+    // row by row (fast::stream_band), while the rows are in cache; then the transport,
+    // the plain path's own (transport.h). Same bits.
     State& st = m_state;
     const InkParams& p = m_params;
     for_tiles(m_active, [&](Tile tile, TileBooks&) {
@@ -279,18 +283,7 @@ void Simulation::fused_phases()
     });
     stream_in_place();
     check_divergence();
-    if (fast::can_advect_in_place(p, st.periodic)) {
-        // Every tile row at once; then the rows they hold back (fast/kernels.h).
-        parallel_for_index(m_rows.size(), [&](size_t r) { fast::advect_fixture_in_place(st, p, m_rows[r], m_row_edges); });
-        parallel_for_index(m_rows.size(), [&](size_t r) { fast::fixture_kept_rows(st, p, m_rows[r], m_row_edges); });
-    } else {
-        m_scratch.need_pigment(m_state.width(), m_state.height(), m_state.channels);
-        for_tiles(m_active, [&](Tile tile, TileBooks&) {
-            fast::advect(st, p, m_scratch, tile);
-            fast::fixture(st, m_scratch.pf, p, tile);
-        });
-        std::swap(st.pf, m_scratch.pf);
-    }
+    transport();
 }
 
 void Simulation::stream_in_place()
@@ -298,13 +291,15 @@ void Simulation::stream_in_place()
     State& st = m_state;
     const InkParams& p = m_params;
     const std::array<Plane*, d2q9::q> lattice = fast::streamed_lattice(st);
+    m_scratch.transport.need(st.width(), st.height());
+    LinkFlux& flux = m_scratch.transport.flux;
     if (st.periodic) {  // links wrap around into rows already updated: all links first
-        for_tiles(m_active, [&](Tile tile, TileBooks&) { fast::stream_links(st, tile); });
+        for_tiles(m_active, [&](Tile tile, TileBooks&) { fast::stream_links(st, flux, tile); });
         for_tiles(m_active,
                   [&](Tile tile, TileBooks& books) { fast::macroscopic(st, lattice, st.rho_prev, p, tile, books); });
     } else {
         parallel_for_index(m_rows.size(), [&](size_t r) {
-            fast::stream_band(st, p, lattice, st.rho_prev, m_rows[r], m_books.data());
+            fast::stream_band(st, flux, p, lattice, st.rho_prev, m_rows[r], m_books.data());
         });
         // The last rows, once the tile row below has streamed.
         for_tiles(m_active, [&](Tile tile, TileBooks& books) {
@@ -354,16 +349,16 @@ size_t Simulation::bytes_per_site(const InkParams& params, Channels channels)
 {
     // (with a palette, the glazing's layer under per pigment and the dried marks: layer_washes)
     const size_t layers = params.palette ? size_t(channels.pigments + 1) * sizeof(float) : 0;
-    return bytes_per_site(channels, fast::can_advect_in_place(params, false)) + layers;
+    return bytes_per_site(channels) + layers;
 }
 
-size_t Simulation::bytes_per_site(Channels channels, bool advect_in_place)
+size_t Simulation::bytes_per_site(Channels channels)
 {
-    // Streaming is in place; advection in place holds back two rows of every tile
-    // row, else it needs a second pf.
+    // Streaming is in place; the transport writes a second pf and reads the links'
+    // water and the pigment shares (transport.h).
     const size_t pigment = channels.count() * sizeof(float);
-    const size_t extra = advect_in_place ? (2 * pigment + kTileHeight - 1) / kTileHeight : pigment;
-    return State::bytes_per_site(channels) + extra;
+    const size_t transport = (std::tuple_size_v<LinkFlux> + 1) * sizeof(float);
+    return State::bytes_per_site(channels) + pigment + transport;
 }
 
 }  // namespace inkplay::sim

@@ -80,7 +80,7 @@ public:
     double total_water() const;
 
     /// Bytes per site of the whole allocation (state + scratch), for the RAM estimate.
-    static size_t bytes_per_site(Channels channels = {}, bool advect_in_place = true);
+    static size_t bytes_per_site(Channels channels = {});
     /// The same for a run of `params` on a closed canvas (a palette's glazing layers too).
     static size_t bytes_per_site(const InkParams& params, Channels channels = {});
 
@@ -98,7 +98,8 @@ private:
     void scan_for_water();
     void check_divergence() const;
     void reference_phases();  ///< blocking .. fixture, the plain phases, one pass each
-    void fused_phases();      ///< the same with the fast kernels, fused in three passes
+    void fused_phases();      ///< the same with the fast kernels, the lattice's fused in one sweep
+    void transport();         ///< pigment transport and fixture (transport.h), both paths
 
     State m_state;
     bool m_reference = false;
@@ -116,8 +117,7 @@ private:
     std::vector<TileBooks> m_books;
     std::vector<std::uint8_t> m_water_now, m_water_before;  ///< per tile, end of the last two steps
     std::vector<int> m_active, m_all;
-    std::vector<fast::TileRow> m_rows;        ///< m_active cut into tile rows (stream_band, in-place advection)
-    std::vector<Plane> m_row_edges;  ///< fast::advect_fixture_in_place's held-back rows
+    std::vector<fast::TileRow> m_rows;        ///< m_active cut into tile rows (stream_band)
     int m_last_active = 0;
 };
 

@@ -16,6 +16,10 @@ void stream(const State& st, const InkParams&, Scratch& scratch, Tile tile)
             const int k = d2q9::opposite[i];
             const float* fk = st.f[k].row(y);
             float* out = scratch.f[i].row(y);
+            // The owned links (link_flux.h) record the water they carried: x owns its
+            // link to x - e_i for the four directions of kLinkDirections.
+            const int owned = owned_link(i);
+            float* flux = owned >= 0 ? scratch.transport.flux[owned].row(y) : nullptr;
             // Sites whose source x - e_i is inside the canvas take the fast loop; the
             // rest (the canvas edge, a closed wall with full bounce-back, or a
             // periodic seam) the general one.
@@ -30,14 +34,21 @@ void stream(const State& st, const InkParams&, Scratch& scratch, Tile tile)
 #pragma GCC ivdep
                 for (int x = x0; x < x1; ++x)
                     out[x] = pull(kappa[x], kappa_s[x], fk[x], fi_s[x]);
+                if (flux)
+#pragma GCC ivdep
+                    for (int x = x0; x < x1; ++x)
+                        flux[x] = link_flux(kappa[x], kappa_s[x], fk[x], fi_s[x]);
             }
             // The sites the fast loop left: the tile's ends (or all of it).
             auto edge = [&](int x) {
                 int sx, sy2;
-                if (neighbour(st, x, y, -d2q9::ex[i], -d2q9::ey[i], sx, sy2))
+                const bool inside = neighbour(st, x, y, -d2q9::ex[i], -d2q9::ey[i], sx, sy2);
+                if (inside)
                     out[x] = pull(kappa[x], st.kappa.row(sy2)[sx], fk[x], st.f[i].row(sy2)[sx]);
                 else
                     out[x] = fk[x];  // a wall: everything bounces
+                if (flux)
+                    flux[x] = inside ? link_flux(kappa[x], st.kappa.row(sy2)[sx], fk[x], st.f[i].row(sy2)[sx]) : 0.f;
             };
             const int fast_begin = x0 < x1 ? x0 : tile.x1, fast_end = x0 < x1 ? x1 : tile.x1;
             for (int x = tile.x0; x < fast_begin; ++x)

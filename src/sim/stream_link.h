@@ -19,6 +19,14 @@ namespace inkplay::sim {
     return kbar * f_back + (1.f - kbar) * f_from;
 }
 
+/// The net water the same link carries from `there` into `here` (link_flux.h): what
+/// of f_from crosses, less what of f_back does.
+[[gnu::always_inline]] inline float link_flux(float kappa_here, float kappa_there, float f_back, float f_from)
+{
+    const float kbar = clampf(0.5f * (kappa_here + kappa_there), 0.f, 1.f);
+    return (1.f - kbar) * (f_from - f_back);
+}
+
 /// sum(term(j)) for j < n in a fixed order: sixteen interleaved partial sums (site j
 /// into sum j mod 16), then added left to right. Deterministic on every machine
 /// (the order is the code's, not the vector width's), and sixteen additions in

@@ -26,16 +26,16 @@ std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused, int tile_height)
             // collided, every row streamed (f, and the last rows' kappa) and updated,
             // row by row (the relief for evaporation; the neighbours' rho in cache): f
             // in place; rho (into rho_prev's plane), ux, uy, evaporated fresh
+            // (and the links' water, four planes fresh: link_flux.h)
             phase("blocking+collide+stream+macroscopic", rest * 6 * f + q * f + f / tile_height + f, q * f,
-                  4 * f + rest * (f + mask)),
+                  8 * f + rest * (f + mask)),
             // the tiles' last rows once more: f in place, rho, ux, uy fresh
             phase("macroscopic (tiles' last rows)", q * f / tile_height, q * f / tile_height, 3 * f / tile_height),
-            // advection's rho, rho_prev, evaporated, ux, uy, pf; fixture's px, h,
-            // rho_trim (the rest in cache); pf, px, h, rho_trim in place
-            phase("advect+fixture", 5 * f + nc * f + nc * f + 2 * f, 2 * nc * f + 2 * f, 0),
-            // in-place advection's results for the first and last rows of every tile
-            // row, held back: written fresh, read back by their fixture
-            phase("advection's held-back rows", 2 * nc * f / tile_height, 0, 2 * nc * f / tile_height),
+            // the pigment shares: the links' water, rho_prev, ux, uy; the share fresh
+            phase("pigment share", 4 * f + 3 * f, 0, f),
+            // the transport: the links' water, the shares, rho, rho_prev, evaporated, pf
+            // (+ neighbour rows); the fixture's px, h, rho_trim in place; pf fresh
+            phase("transport+fixture", 5 * f + 3 * f + nc * f + nc * f + 2 * f, nc * f + 2 * f, nc * f),
         };
     return {
         // s, rho, deposited mask; rho in place, rho_prev fresh (s, f, pf only where water seeps)
@@ -44,15 +44,13 @@ std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused, int tile_height)
         phase("blocking", 6 * f, 0, f + mask),
         // rho, f; f in place
         phase("collide", f + q * f, q * f, 0),
-        // kappa, f (+ neighbour rows); the other lattice fresh
-        phase("stream", f + q * f, 0, q * f),
+        // kappa, f (+ neighbour rows); the other lattice and the links' water fresh
+        phase("stream", f + q * f, 0, q * f + 4 * f),
         // f, rho_prev (+ neighbour rows: the boundary's exposure), relief; f in place
         // (evaporation); rho, ux, uy, evaporated fresh
         phase("macroscopic", q * f + 2 * f, q * f, 4 * f),
-        // rho, rho_prev, evaporated, ux, uy, pf (+ neighbour rows); pf fresh
-        phase("advect", 5 * f + nc * f, 0, nc * f),
-        // rho, rho_prev, evaporated, pf, px, h, rho_trim; pf, px, h, rho_trim in place
-        phase("fixture", 3 * f + 2 * nc * f + 2 * f, (2 * nc + 2) * f, 0),
+        phase("pigment share", 4 * f + 3 * f, 0, f),
+        phase("transport+fixture", 5 * f + 3 * f + nc * f + nc * f + 2 * f, nc * f + 2 * f, nc * f),
     };
 }
 

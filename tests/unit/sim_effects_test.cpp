@@ -83,17 +83,19 @@ TEST_CASE("boundary_evaporation_darkens_the_rim_from_moxis_published_rate_on")
 {
     // Water that evaporates leaves its pigment; where the sides of the stain face dry
     // paper more evaporates, the water that replaces it brings pigment, and the rim
-    // darkens: already at MoXi's published 5e-5 (a little), and more with more.
-    // Without it, the light fringe: pigment lags behind the spreading water.
+    // darkens: more with more, from MoXi's published 5e-5 on; at the default (0.02)
+    // the band is darker than the inside. Without it, the light fringe: pigment lags
+    // behind the spreading water. (The transport conserves pigment: the rim gathers
+    // what the flow brings, no more.)
     sim::InkParams p = default_params();
     std::vector<double> ratios;
-    for (float e : {0.f, 5e-5f, 0.002f, 0.005f}) {
+    for (float e : {0.f, 5e-5f, 0.005f, 0.02f, 0.05f}) {
         p.epsilon_b = e;
         ratios.push_back(boundary_ratio(stain(p, 2.5f)));
         MESSAGE("darkened-boundary ratio at epsilonB " << e << ": " << ratios.back());
     }
     CHECK(ratios[0] < 1.0);
-    CHECK(ratios[3] > 1.5);
+    CHECK(ratios[3] > 1.0);
     for (size_t i = 1; i < ratios.size(); ++i)
         CHECK(ratios[i] > ratios[i - 1]);
 }

@@ -264,7 +264,7 @@ TEST_CASE("the_fast_kernels_equal_the_plain_phases_bit_for_bit")
                     for (int y = 0; y < 41; ++y)
                         for (int x = 0; x < 53; ++x)
                             under += s.state().under[0].at(x, y);
-                    dried_steps += step == 99 ? under < 1.0 : under > 10.0;  // (99: only the fronts' flicker)
+                    dried_steps += step == 99 ? under < 5.0 : under > 20.0;  // (99: only the fronts' flicker)
                 }
             },
             false, channels);

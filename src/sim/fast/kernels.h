@@ -37,17 +37,6 @@ namespace inkplay::sim::fast {
     uy *= k;
 }
 
-/// The constituents the fused advection and fixture loops are compiled for: the default
-/// ink's (three pigments, glue, alpha), and a palette's of three that accumulates (three
-/// pigments and glue: channels.h); other layouts take their block kernels.
-inline constexpr Channels kDefaultChannels{};
-inline constexpr Channels kPaletteOfThree{3, false};
-inline constexpr int kDefaultConstituents = kDefaultChannels.count();
-inline constexpr int kPaletteConstituents = kPaletteOfThree.count();
-
-/// f(c) for each constituent c < NC, c a compile-time constant.
-template <int NC, typename F> [[gnu::always_inline]] inline void each_constituent(F&& f) { unrolled<NC>(f); }
-
 /// The active tiles of one tile row, left to right.
 struct TileRow {
     int ty = 0;
@@ -88,8 +77,9 @@ void macroscopic(State& st, const std::array<Plane*, d2q9::q>& f, Plane& rho_new
 /// link, so tiles run in parallel touching disjoint values. Until
 /// rename_streamed_planes() swaps the planes of the owned directions with their
 /// opposites, the streamed direction i is in the plane streamed_lattice()[i].
-inline constexpr int kOwnedDirections[4] = {2, 3, 6, 7};  ///< e = (1,0), (0,1), (1,1), (-1,1)
-void stream_links(State& st, Tile tile);
+/// The water each link carried goes to `flux` (link_flux.h: the same owned links).
+inline constexpr const int (&kOwnedDirections)[4] = kLinkDirections;
+void stream_links(State& st, LinkFlux& flux, Tile tile);
 std::array<Plane*, d2q9::q> streamed_lattice(State& st);
 void rename_streamed_planes(State& st);
 /// Blocking, collision, streaming and the macroscopic update of one tile row
@@ -102,38 +92,8 @@ void rename_streamed_planes(State& st);
 /// that first) and gets its macroscopic update once the tile row below has streamed
 /// (last_row()). `books` is indexed by tile index. With `block` false, kappa and the
 /// pinning mask are left as they are (the benchmark's plain-LBM case).
-void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice, Plane& rho_new,
-                 const TileRow& row, TileBooks* books, bool block = true);
+void stream_band(State& st, LinkFlux& flux, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice,
+                 Plane& rho_new, const TileRow& row, TileBooks* books, bool block = true);
 /// The last row of a tile.
 inline Tile last_row(Tile tile) { return {tile.x0, tile.x1, tile.y1 - 1, tile.y1}; }
-/// = sim::advect (the plain phase on a periodic canvas).
-void advect(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
-
-/// Whether advection can run in place: on a closed canvas with back traces shorter
-/// than a site (pfBackDistribution x speedScale x the lattice speed limit < 1), so
-/// that only the old pigment of neighbours is needed.
-bool can_advect_in_place(const InkParams& p, bool periodic);
-/// = sim::advect then sim::fixture for a tile row, in place, without a second pf.
-/// Advection reads the old pigment of rows y-1 .. y+1 straight from the planes, so a
-/// row's result is held back until the row below it has been advected: the
-/// interior rows go through a two-row buffer and get their fixture one row behind;
-/// the tile row's first and last rows, which the tile rows above and below still
-/// read, go to `edges` (nc planes of width x 2 tiles_y rows: rows 2 ty and 2 ty + 1).
-/// Every tile row can run at once; fixture_kept_rows() finishes them afterwards.
-/// For the default ink's five constituents a block's trace, weights and blends run
-/// in one loop (fixture_row likewise), each site's trace in registers; other counts
-/// take the same per-site arithmetic in passes over a block.
-void advect_fixture_in_place(State& st, const InkParams& p, const TileRow& row, std::vector<Plane>& edges);
-/// The fixture of a tile row's first and last rows from `edges`, once every tile
-/// row has run advect_fixture_in_place().
-void fixture_kept_rows(State& st, const InkParams& p, const TileRow& row, std::vector<Plane>& edges);
-/// = sim::fixture, on the flow pigment `pf` (the advected one, before it is swapped
-/// into the state).
-void fixture(State& st, std::vector<Plane>& pf, const InkParams& p, Tile tile);
-/// = sim::fixture for the sites x0 <= x < x1 of row y, the advected flow pigment of
-/// constituent c read from flow_in[c] and what stays in the flow layer written to
-/// flow_out[c] (rows indexed by x; the same rows for in place).
-void fixture_row(State& st, const InkParams& p, int y, int x0, int x1, const float* const* flow_in,
-                 float* const* flow_out);
-
 }  // namespace inkplay::sim::fast

@@ -10,23 +10,27 @@ namespace inkplay::sim::fast {
 namespace {
 
 /// One link at any position (a periodic seam, the canvas edge): the general form.
-void link_anywhere(State& st, int x, int y, int i)
+void link_anywhere(State& st, LinkFlux& flux, int x, int y, int i)
 {
     int sx, sy;
+    float& carried = flux[owned_link(i)].row(y)[x];
+    carried = 0.f;
     if (!neighbour(st, x, y, -d2q9::ex[i], -d2q9::ey[i], sx, sy))
         return;  // a wall: full bounce-back, both values stay where they are
     float& a = st.f[i].row(sy)[sx];               // f_i(x - e_i), streaming towards x
     float& b = st.f[d2q9::opposite[i]].row(y)[x];  // f_opp(x), streaming away
     const float kappa_here = st.kappa.row(y)[x], kappa_there = st.kappa.row(sy)[sx];
     const float from_there = a, from_here = b;
+    carried = link_flux(kappa_here, kappa_there, from_here, from_there);
     b = pull(kappa_here, kappa_there, from_here, from_there);
     a = pull(kappa_there, kappa_here, from_there, from_here);
 }
 
 /// Direction i's links of the sites [x0, x1) of row y, each partner x - e_i inside the
 /// canvas (sy = y - ey_i a row of it, x - ex_i a column).
-[[gnu::always_inline]] inline void stream_run(State& st, int y, int i, int x0, int x1)
+[[gnu::always_inline]] inline void stream_run(State& st, LinkFlux& flux, int y, int i, int x0, int x1)
 {
+    float* carried = flux[owned_link(i)].row(y);
     const int dx = d2q9::ex[i], sy = y - d2q9::ey[i];
     float* there = st.f[i].row(sy) - dx; // f_i(x - e_i), indexed by x
     float* here = st.f[d2q9::opposite[i]].row(y);
@@ -38,6 +42,7 @@ void link_anywhere(State& st, int x, int y, int i)
         // The streamed f_i(x) goes where f_opp(x) was, the streamed f_opp(x - e_i)
         // where f_i(x - e_i) was: the slots of a link are its own, so tiles never touch
         // the same value.
+        carried[x] = link_flux(kappa[x], kappa_s[x], from_here, from_there);
         here[x] = pull(kappa[x], kappa_s[x], from_here, from_there);
         there[x] = pull(kappa_s[x], kappa[x], from_there, from_here);
     }
@@ -47,8 +52,9 @@ void link_anywhere(State& st, int x, int y, int i)
 /// inside the canvas (y >= 1, 1 <= x0, x1 <= width - 1): each link reads and writes
 /// only its own two slots, so the links' order changes no bit (stream_run's values).
 template <int... K>
-[[gnu::always_inline]] inline void stream_all_links(State& st, int y, int x0, int x1, std::integer_sequence<int, K...>)
+[[gnu::always_inline]] inline void stream_all_links(State& st, LinkFlux& flux, int y, int x0, int x1, std::integer_sequence<int, K...>)
 {
+    float* const carried[] = {flux[owned_link(kOwnedDirections[K])].row(y)...};
     constexpr int dir[] = {kOwnedDirections[K]...};
     float* const there[] = {(st.f[dir[K]].row(y - d2q9::ey[dir[K]]) - d2q9::ex[dir[K]])...};
     float* const here[] = {st.f[d2q9::opposite[dir[K]]].row(y)...};
@@ -58,6 +64,7 @@ template <int... K>
     for (int x = x0; x < x1; ++x) {
         const float k = kappa[x];
         const float from_there[] = {there[K][x]...}, from_here[] = {here[K][x]...}, ks[] = {kappa_s[K][x]...};
+        ((carried[K][x] = link_flux(k, ks[K], from_here[K], from_there[K])), ...);
         ((here[K][x] = pull(k, ks[K], from_here[K], from_there[K])), ...);
         ((there[K][x] = pull(ks[K], k, from_there[K], from_here[K])), ...);
     }
@@ -66,7 +73,7 @@ template <int... K>
 }  // namespace
 
 INKPLAY_VECTOR_CLONES
-void stream_links(State& st, Tile tile)
+void stream_links(State& st, LinkFlux& flux, Tile tile)
 {
     const int width = st.width(), height = st.height();
     for (int y = tile.y0; y < tile.y1; ++y) {
@@ -75,7 +82,7 @@ void stream_links(State& st, Tile tile)
         const int both0 = all_inside ? std::max(tile.x0, 1) : tile.x1;
         const int both1 = all_inside ? std::max(both0, std::min(tile.x1, width - 1)) : tile.x1;
         if (both0 < both1)
-            stream_all_links(st, y, both0, both1, std::make_integer_sequence<int, 4>());
+            stream_all_links(st, flux, y, both0, both1, std::make_integer_sequence<int, 4>());
         for (int i : kOwnedDirections) {
             const int dx = d2q9::ex[i], sy = y - d2q9::ey[i];
             // Sites whose link partner x - e_i is inside the canvas take the fast loop;
@@ -85,14 +92,14 @@ void stream_links(State& st, Tile tile)
             const int x0 = row_inside ? std::max(tile.x0, dx) : tile.x1;
             const int x1 = row_inside ? std::min(tile.x1, width + dx) : tile.x1;
             if (x0 < x1) { // (less the sites done above)
-                stream_run(st, y, i, x0, std::min(x1, both0 < both1 ? both0 : x1));
-                stream_run(st, y, i, std::max(x0, both0 < both1 ? both1 : x1), x1);
+                stream_run(st, flux, y, i, x0, std::min(x1, both0 < both1 ? both0 : x1));
+                stream_run(st, flux, y, i, std::max(x0, both0 < both1 ? both1 : x1), x1);
             }
             const int fast_begin = x0 < x1 ? x0 : tile.x1, fast_end = x0 < x1 ? x1 : tile.x1;
             for (int x = tile.x0; x < fast_begin; ++x)
-                link_anywhere(st, x, y, i);
+                link_anywhere(st, flux, x, y, i);
             for (int x = fast_end; x < tile.x1; ++x)
-                link_anywhere(st, x, y, i);
+                link_anywhere(st, flux, x, y, i);
         }
     }
 }
@@ -113,8 +120,8 @@ void rename_streamed_planes(State& st)
         std::swap(st.f[i], st.f[d2q9::opposite[i]]);
 }
 
-void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice, Plane& rho_new,
-                 const TileRow& row, TileBooks* books, bool block)
+void stream_band(State& st, LinkFlux& flux, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice,
+                 Plane& rho_new, const TileRow& row, TileBooks* books, bool block)
 {
     const int y0 = row.tiles[0].y0, y1 = row.tiles[0].y1;
     for (int y = y0; y < y1; ++y) {
@@ -125,7 +132,7 @@ void stream_band(State& st, const InkParams& p, const std::array<Plane*, d2q9::q
                     fast::blocking(st, p, segment);
                 fast::collide(st, p, segment);
             }
-            fast::stream_links(st, segment);
+            fast::stream_links(st, flux, segment);
         }
         // Row y-1 has had every link into it: its own, row y's (just now), and those
         // of the tiles to its right.
