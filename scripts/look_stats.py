@@ -12,6 +12,9 @@ where D > 0.1 max(D). Then
                        do not count as rim): mean D of its outer 3-px band / mean D of
                        its core (eroded by 9 px)
   texture              std / mean of D in the core
+  crust                share of the stain's sites whose optical density (-log10 of
+                       the luminance over white) is over 3x the core's median: a
+                       near-black outline, not a band (ink: at most 0.005)
   coverage, area       how much of the frame the stain covers
 
 and, with --stroke, the seams of a stroke laid down over frames (one segment per
@@ -133,6 +136,8 @@ def stain_stats(D):
         stats["edge_darkening"] = float(D[band].mean()) / core_mean
         stats["texture"] = float(D[core].std()) / core_mean
         stats["core_density"] = core_mean
+        od = -np.log10(np.clip(1.0 - D, 1e-4, 1.0))
+        stats["crust"] = float((od[stain] > 3 * np.median(od[core])).mean())
     return stats
 
 

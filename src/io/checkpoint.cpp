@@ -123,6 +123,7 @@ void write_checkpoint(const std::string& path, const sim::State& st, const Check
     options.compression = "zip";  // lossless
     options.data_type = "float";
     options.metadata = {{"inkplay:kind", "checkpoint"},
+                        {"inkplay:transport", kTransport},
                         {"inkplay:step", std::to_string(info.step)},
                         {"inkplay:next_frame", std::to_string(info.next_frame)},
                         {"inkplay:last_written", info.last_written ? std::to_string(*info.last_written) : ""},

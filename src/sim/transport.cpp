@@ -166,6 +166,7 @@ void pigment_share(const State& st, const InkParams& p, TransportScratch& t, Til
 #pragma GCC ivdep
             for (int x = x0; x < x1; ++x) {
                 float out = 0.f;
+#pragma GCC unroll 8
                 for (int k = 0; k < kLinks; ++k)
                     out += std::max(-in.at(k, x), 0.f);
                 share[x] = share_of(rho_prev[x], out, ux[x], uy[x], at_site(gamma_at, p.gamma, x),
@@ -221,6 +222,7 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
 #pragma GCC ivdep
                 for (int x = x0; x < x1; ++x) {
                     float sum = rho_prev[x] > 0.f ? pf[x] * rho_prev[x] : 0.f;
+#pragma GCC unroll 8
                     for (int k = 0; k < kLinks; ++k)
                         sum += carried(in.at(k, x), shares.at(k)[x], conc.at(k)[x], share[x], pf[x],
                                        mixing(coefficient[k], rho_prev[x], water.at(k)[x]));

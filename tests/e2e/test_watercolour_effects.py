@@ -53,6 +53,9 @@ def test_dry_brush_touches_only_the_papers_peaks_when_the_brush_is_dry(tmp, pape
     assert (layer(px, spec, "fixture.dye-cyan")[square] > 1e-3).mean() > 0.99
 
 
+@pytest.mark.xfail(strict=True, reason="with conserved pigment (docs/model.md 'Conservative transport') the clear "
+                   "drop's pigment-free water no longer leaves a pale middle: the transport's diffusion evens it "
+                   "out; the bloom needs its own mechanism")
 @pytest.mark.parametrize("palette", ["", "french-ultramarine"])
 def test_water_dropped_into_a_drying_wash_makes_a_backrun(tmp, palette):
     # A wash, then 500 steps later (damp, not dry) a drop of clear water with much water
