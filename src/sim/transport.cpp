@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace inkplay::sim {
@@ -185,12 +186,19 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
     const int alpha = st.channels.alpha(), glue = st.channels.glue();
     ExchangeRates rates[Palette::kMaxPigments];
     const int exchanged = exchange_rates(p, rates);
-    thread_local std::vector<float> amounts;  // nc rows of the tile's width: the amounts after transport
+    // (per call, not thread_local: a thread's first use of a thread_local costs a
+    // symbol look-up in the dynamic linker, measured at a sixth of the step)
+    std::vector<float> amounts;  // nc rows of the tile's width: the amounts after transport
     const int width = tile.x1 - tile.x0;
     float coefficient[kLinks];
     for (int k = 0; k < kLinks; ++k)
         coefficient[k] = diffusion_weight(k) * p.pigment_diffusion;
     amounts.resize(size_t(nc) * size_t(width));
+    std::vector<float> rates_row, fixed_row;  // per site: the fixture's rate, the matter it settles
+    std::vector<std::uint8_t> touched_row;     // per site: wet this step, or pigment arrived
+    rates_row.resize(size_t(width));
+    fixed_row.resize(size_t(width));
+    touched_row.resize(size_t(width));
     for (int y = tile.y0; y < tile.y1; ++y) {
         const float* rho = st.rho.row(y);
         const float* rho_prev = st.rho_prev.row(y);
@@ -231,49 +239,61 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
             };
             each_site(st, tile, y, edge, middle);
         }
-        // 2. The fixture on the amounts.
+        // 2. The fixture on the amounts: each site's rate, then each constituent in a
+        // loop of its own (they vectorise), then a palette's exchange.
         float* h = st.h.row(y);
         float* trim = st.rho_trim.row(y);
         const float *mu = site_row(p.mu_at, y), *xi = site_row(p.xi_at, y), *eta = site_row(p.eta_at, y);
+        float* rate = rates_row.data() - tile.x0;
+        float* fixed = fixed_row.data() - tile.x0;
+        std::uint8_t* touched = touched_row.data() - tile.x0;
+        const float* glue_amount = amounts.data() + size_t(glue) * size_t(width) - tile.x0;
         for (int x = tile.x0; x < tile.x1; ++x) {
-            const size_t j = size_t(x - tile.x0);
-            bool touched = rho_prev[x] > 0.f || rho[x] > 0.f;
+            bool any = rho_prev[x] > 0.f || rho[x] > 0.f;  // else never wet this step...
             for (int c = 0; c < nc; ++c)
-                touched |= amounts[size_t(c) * size_t(width) + j] != 0.f;
-            if (!touched) {  // never wet this step, nothing arrived: as it was
-                for (int c = 0; c < nc; ++c)
-                    pf_out[c].row(y)[x] = st.pf[c].row(y)[x];
-                continue;
-            }
+                any |= amounts[size_t(c) * size_t(width) + size_t(x - tile.x0)] != 0.f;  // ...and nothing arrived
+            touched[x] = any;
             const bool wet = rho[x] > 0.f;
             // The water the pigment was carried in: what is here and what went to the air.
             const float water = rho[x] + evaporated[x];
-            const float glue_conc = wet ? amounts[size_t(glue) * size_t(width) + j] / water : 0.f;
-            const float F = wet ? fixture_rate(rho_prev[x], rho[x], glue_conc, evaporated[x], at_site(mu, p.mu, x),
-                                               at_site(xi, p.xi, x), at_site(eta, p.eta, x))
-                                : 1.f;
-            float fixed = 0.f;
-            for (int c = 0; c < nc; ++c) {
-                const float amount = amounts[size_t(c) * size_t(width) + j];
-                const float settled = F * amount;
-                st.px[c].row(y)[x] += settled;
-                pf_out[c].row(y)[x] = wet ? (amount - settled) / rho[x] : 0.f;
-                if (c != alpha)
-                    fixed += settled;  // h counts matter (pigment, glue), not coverage
+            rate[x] = wet ? fixture_rate(rho_prev[x], rho[x], glue_amount[x] / water, evaporated[x],
+                                         at_site(mu, p.mu, x), at_site(xi, p.xi, x), at_site(eta, p.eta, x))
+                          : 1.f;
+            fixed[x] = 0.f;
+        }
+        for (int c = 0; c < nc; ++c) {
+            const float* amount = amounts.data() + size_t(c) * size_t(width) - tile.x0;
+            const float* pf_in = st.pf[c].row(y);
+            float* px = st.px[c].row(y);
+            float* out = pf_out[c].row(y);
+            const bool matter = c != alpha;  // h counts matter (pigment, glue), not coverage
+#pragma GCC ivdep
+            for (int x = tile.x0; x < tile.x1; ++x) {
+                const float settled = rate[x] * amount[x];  // (0 where nothing is: px stays)
+                px[x] += settled;
+                const float suspended = rho[x] > 0.f ? (amount[x] - settled) / rho[x] : 0.f;
+                out[x] = touched[x] ? suspended : pf_in[x];  // (untouched: as it was)
+                fixed[x] += matter ? settled : 0.f;
             }
-            h[x] += fixed;
-            if (exchanged) {
+        }
+#pragma GCC ivdep
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            h[x] += fixed[x];
+            // MoXi's boundary trimming remembers how much water reached each site.
+            trim[x] = touched[x] ? std::max(trim[x], rho[x]) : trim[x];
+        }
+        if (exchanged)
+            for (int x = tile.x0; x < tile.x1; ++x) {
+                if (!touched[x])
+                    continue;
                 float& dried = st.dried.row(y)[x];
-                const bool fold = wet && dried != 0.f;
+                const bool fold = rho[x] > 0.f && dried != 0.f;
                 const ExchangeSite site = exchange_site(fold, rho[x], st.relief.row(y)[x]);
                 for (int c = 0; c < exchanged; ++c)
                     exchange_pigment(site, rates[c], pf_out[c].row(y)[x], st.px[c].row(y)[x],
                                      st.under[c].row(y)[x], h[x]);
                 dried = dried_after(true, rho[x], dried);
             }
-            // MoXi's boundary trimming remembers how much water reached each site.
-            trim[x] = std::max(trim[x], rho[x]);
-        }
     }
 }
 
