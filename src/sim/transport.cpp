@@ -46,15 +46,22 @@ constexpr float diffusion_weight(int k)
 constexpr float kDiffusionOut = 10.f / 3.f;
 
 /// The pigment that crosses a link into the site: carried by `in`, the net water into
-/// it (the donor's share and concentration), and diffused, `mixing` the link's
-/// diffusion (coefficient x the water on its drier side) times the difference in
-/// concentration. The same products, with the sign turned, at the other site, so
-/// what one site loses the other gains to the bit.
-[[gnu::always_inline]] inline float carried(float in, float share_there, float conc_there, float share_here,
-                                            float conc_here, float mixing)
+/// it, times `weighed`, that water times the donor's share (weighed()), times the
+/// donor's concentration; and diffused, `mixing` the link's diffusion (coefficient x
+/// the water on its drier side) times the difference in concentration. The same
+/// products, with the sign turned, at the other site, so what one site loses the
+/// other gains to the bit.
+[[gnu::always_inline]] inline float carried(float in, float weighed, float conc_there, float conc_here, float mixing)
 {
-    const float flow = in > 0.f ? (in * share_there) * conc_there : (in * share_here) * conc_here;
+    const float flow = in > 0.f ? weighed * conc_there : weighed * conc_here;
     return flow + mixing * (conc_there - conc_here);
+}
+
+/// The water a link carries into the site times the donor's share: the part of
+/// carried() that is the same for every constituent.
+[[gnu::always_inline]] inline float weighed(float in, float share_there, float share_here)
+{
+    return in > 0.f ? in * share_there : in * share_here;
 }
 
 /// A link's `mixing` (carried()): diffusion acts between wet sites only, in the
@@ -199,13 +206,55 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
     rates_row.resize(size_t(width));
     fixed_row.resize(size_t(width));
     touched_row.resize(size_t(width));
+    // per link and site of a row: the net water in, it weighed by the donor's share,
+    // the diffusion's mixing
+    std::vector<float> link_in(size_t(kLinks) * size_t(width)), link_weight(link_in.size()),
+        link_mixing(link_in.size());
     for (int y = tile.y0; y < tile.y1; ++y) {
         const float* rho = st.rho.row(y);
         const float* rho_prev = st.rho_prev.row(y);
         const float* evaporated = st.evaporated.row(y);
         const float* share = t.share.row(y);
-        // 1. Transport: each constituent's amount, the site's own less what left plus
-        // what arrived, link by link in a fixed order.
+        // 1. Transport. What every constituent shares, link by link: the net water
+        // in, weighed by the donor's share, and the diffusion's mixing.
+        auto link_row = [&](std::vector<float>& rows, int k) { return rows.data() + size_t(k) * size_t(width) - tile.x0; };
+        {
+            auto edge = [&](int x) {
+                for (int k = 0; k < kLinks; ++k) {
+                    const Partner q = partner(st, x, y, k);
+                    const float in = net_in(t.flux, x, y, k, q);
+                    const float share_there = q.inside ? t.share.row(q.y)[q.x] : 0.f;
+                    const float water_there = q.inside ? st.rho_prev.row(q.y)[q.x] : 0.f;
+                    link_row(link_in, k)[x] = in;
+                    link_row(link_weight, k)[x] = weighed(in, share_there, share[x]);
+                    link_row(link_mixing, k)[x] = mixing(coefficient[k], rho_prev[x], water_there);
+                }
+            };
+            auto middle = [&](int x0, int x1) {
+                if (x0 >= x1)
+                    return;
+                const Inflow in(t.flux, y);
+                const Around shares(t.share, y), water(st.rho_prev, y);
+#pragma GCC unroll 8
+                for (int k = 0; k < kLinks; ++k) {
+                    float* in_k = link_row(link_in, k);
+                    float* weight_k = link_row(link_weight, k);
+                    float* mixing_k = link_row(link_mixing, k);
+                    const float* share_there = shares.at(k);
+                    const float* water_there = water.at(k);
+#pragma GCC ivdep
+                    for (int x = x0; x < x1; ++x) {
+                        const float water_in = in.at(k, x);
+                        in_k[x] = water_in;
+                        weight_k[x] = weighed(water_in, share_there[x], share[x]);
+                        mixing_k[x] = mixing(coefficient[k], rho_prev[x], water_there[x]);
+                    }
+                }
+            };
+            each_site(st, tile, y, edge, middle);
+        }
+        // Then each constituent's amount: the site's own, less what left, plus what
+        // arrived, link by link in a fixed order.
         for (int c = 0; c < nc; ++c) {
             const float* pf = st.pf[c].row(y);
             float* amount = amounts.data() + size_t(c) * size_t(width) - tile.x0;
@@ -213,27 +262,30 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
                 float sum = rho_prev[x] > 0.f ? pf[x] * rho_prev[x] : 0.f;
                 for (int k = 0; k < kLinks; ++k) {
                     const Partner q = partner(st, x, y, k);
-                    const float in = net_in(t.flux, x, y, k, q);
-                    const float share_there = q.inside ? t.share.row(q.y)[q.x] : 0.f;
                     const float conc_there = q.inside ? st.pf[c].row(q.y)[q.x] : 0.f;
-                    const float water_there = q.inside ? st.rho_prev.row(q.y)[q.x] : 0.f;
-                    sum += carried(in, share_there, conc_there, share[x], pf[x],
-                                   mixing(coefficient[k], rho_prev[x], water_there));
+                    sum += carried(link_row(link_in, k)[x], link_row(link_weight, k)[x], conc_there, pf[x],
+                                   link_row(link_mixing, k)[x]);
                 }
                 amount[x] = sum;
             };
             auto middle = [&](int x0, int x1) {
                 if (x0 >= x1)
                     return;
-                const Inflow in(t.flux, y);
-                const Around shares(t.share, y), conc(st.pf[c], y), water(st.rho_prev, y);
+                const Around conc(st.pf[c], y);
+                const float* in_k[kLinks];
+                const float* weight_k[kLinks];
+                const float* mixing_k[kLinks];
+                for (int k = 0; k < kLinks; ++k) {
+                    in_k[k] = link_row(link_in, k);
+                    weight_k[k] = link_row(link_weight, k);
+                    mixing_k[k] = link_row(link_mixing, k);
+                }
 #pragma GCC ivdep
                 for (int x = x0; x < x1; ++x) {
                     float sum = rho_prev[x] > 0.f ? pf[x] * rho_prev[x] : 0.f;
 #pragma GCC unroll 8
                     for (int k = 0; k < kLinks; ++k)
-                        sum += carried(in.at(k, x), shares.at(k)[x], conc.at(k)[x], share[x], pf[x],
-                                       mixing(coefficient[k], rho_prev[x], water.at(k)[x]));
+                        sum += carried(in_k[k][x], weight_k[k][x], conc.at(k)[x], pf[x], mixing_k[k][x]);
                     amount[x] = sum;
                 }
             };
@@ -282,18 +334,26 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
             // MoXi's boundary trimming remembers how much water reached each site.
             trim[x] = touched[x] ? std::max(trim[x], rho[x]) : trim[x];
         }
-        if (exchanged)
-            for (int x = tile.x0; x < tile.x1; ++x) {
-                if (!touched[x])
-                    continue;
-                float& dried = st.dried.row(y)[x];
-                const bool fold = rho[x] > 0.f && dried != 0.f;
-                const ExchangeSite site = exchange_site(fold, rho[x], st.relief.row(y)[x]);
-                for (int c = 0; c < exchanged; ++c)
-                    exchange_pigment(site, rates[c], pf_out[c].row(y)[x], st.px[c].row(y)[x],
-                                     st.under[c].row(y)[x], h[x]);
-                dried = dried_after(true, rho[x], dried);
+        if (exchanged) {
+            // A palette's pigments, each in a loop of its own. A site that was not
+            // touched comes back exactly as it was (pigment_exchange.h: dry, its rates
+            // are 0), so no site is left out; the fold reads `dried` before any update.
+            float* dried = st.dried.row(y);
+            const float* relief = st.relief.row(y);
+            for (int c = 0; c < exchanged; ++c) {
+                float* out = pf_out[c].row(y);
+                float* px = st.px[c].row(y);
+                float* under = st.under[c].row(y);
+#pragma GCC ivdep
+                for (int x = tile.x0; x < tile.x1; ++x) {
+                    const ExchangeSite site = exchange_site(rho[x] > 0.f && dried[x] != 0.f, rho[x], relief[x]);
+                    exchange_pigment(site, rates[c], out[x], px[x], under[x], h[x]);
+                }
             }
+#pragma GCC ivdep
+            for (int x = tile.x0; x < tile.x1; ++x)
+                dried[x] = dried_after(touched[x] != 0, rho[x], dried[x]);
+        }
     }
 }
 
