@@ -7,6 +7,7 @@
 /// near them (see simulation.h).
 
 #include "sim/link_flux.h"
+#include "sim/math.h"
 #include "sim/params.h"
 #include "sim/stamp.h"
 #include "sim/state.h"
@@ -74,7 +75,23 @@ void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books);
 /// procedure, and the pigment of a drying film).
 float fixture_rate(float rho_prev, float rho, float glue, float evaporated, const InkParams& p);
 /// The same with the rates given (a site's, where art direction gives them per site).
-float fixture_rate(float rho_prev, float rho, float glue, float evaporated, float mu, float xi, float eta);
+inline float fixture_rate(float rho_prev, float rho, float glue, float evaporated, float mu, float xi, float eta)
+{
+    // MoXi's fixture procedure: the fraction of water that left this step...
+    const float loss = std::max(rho_prev - rho, 0.f);
+    float F = rho_prev > 0.f ? loss / rho_prev : 0.f;
+    // ...settles its pigment, faster in shallow water and with more glue...
+    const float mu_star = clampf(mu + xi * glue, 0.f, 1.f);
+    F = std::max(F * (1.f - smoothstep(0.f, mu_star, rho)), eta);
+    // ...and a film that lost more water to the air this step than it kept is drying
+    // out: the pigment of the excess settles (the suspended concentration, which
+    // rises as water evaporates and leaves its pigment, at most doubles in a step).
+    F = std::max(F, (evaporated - rho) / (rho + evaporated));
+    // ...and everything once the site is dry.
+    if (!(rho > 0.f))
+        F = 1.f;
+    return std::min(F, 1.f);
+}
 
 /// The site x + dx, y + dy: false when it is outside a closed canvas; on a periodic
 /// one (tests, tileable paper) the coordinates wrap.
