@@ -6,6 +6,8 @@
 #include "app/ink_params.h"
 #include "config/param_set.h"
 #include "io/checkpoint.h"
+#include "io/frame_writer.h"
+#include "io/half_pixels.h"
 #include "motion/vectors.h"
 #include "sim/carry.h"
 #include "sim/palette_fit.h"
@@ -21,7 +23,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
+#include <fcntl.h>
 #include <functional>
+#include <unistd.h>
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -99,6 +104,65 @@ std::vector<Result> e2e_cases(int w, int h, int threads, const std::string& inkp
         results.push_back(r);
     }
     fs::remove_all(dir);
+    return results;
+}
+
+/// A frame as the CLI writes it (RGBA, half, zip:3): through write_frame_atomic, every
+/// write and the fsync checked (io/checked_file_output.h), against OIIO's own file
+/// writer of the same bands (buffered stdio) with an fsync and a rename after it, in
+/// turns. The difference is what knowing that a frame is whole on the device costs.
+std::vector<Result> write_cases(int w, int h, int threads, bool quick)
+{
+    namespace fs = OIIO::Filesystem;
+    const std::string dir = fs::temp_directory_path() + "/inkplay-bench-write-" + std::to_string(::getpid());
+    fs::create_directory(dir);
+    std::vector<image::Plane> planes;
+    for (int c = 0; c < 4; ++c) {
+        image::Plane& p = planes.emplace_back(w, h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)  // (a stain's worth of variation, for the deflate)
+                p.at(x, y) = float(0.5 + 0.4 * std::sin(0.05 * x + 0.3 * c) * std::cos(0.07 * y));
+    }
+    std::vector<io::OutputChannel> channels;
+    for (int c = 0; c < 4; ++c)
+        channels.push_back({std::string(1, "RGBA"[c]), &planes[c]});
+    io::WriteOptions options;
+    options.compression = io::resolve_compression("auto", "f.exr");
+    options.data_type = "half";
+    std::vector<float> interleaved(size_t(w) * h * 4);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 4; ++c)
+                interleaved[(size_t(y) * w + x) * 4 + c] = planes[c].at(x, y);
+    std::vector<std::uint16_t> halves(interleaved.size());  // (converted as the frame writer does)
+    io::floats_to_halves(interleaved.data(), halves.data(), halves.size());
+    const std::string checked = dir + "/checked.exr", library = dir + "/library.exr";
+    const InTurns turns = in_turns(
+        {[&] { io::write_frame_atomic(checked, channels, options); },
+         [&] {
+             OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::HALF);
+             spec.attribute("compression", options.compression);
+             auto out = OIIO::ImageOutput::create(library);
+             const std::string tmp = library + ".tmp";
+             out->open(tmp, spec);
+             out->write_image(OIIO::TypeHalf, halves.data());
+             out->close();
+             const int fd = ::open(tmp.c_str(), O_RDONLY);
+             ::fsync(fd);
+             ::close(fd);
+             std::rename(tmp.c_str(), library.c_str());
+             io::sync_directory(library);
+         }},
+        quick ? 2 : 6, quick ? 1 : 3);
+    fs::remove_all(dir);
+    std::vector<Result> results;
+    const char* what[] = {"checked writes", "OIIO's file writer"};
+    for (int i = 0; i < 2; ++i) {
+        Result r = make("write", w, h, threads, median(turns.times[i]), 0);
+        r.note = OIIO::Strutil::fmt::format("  ({:.1f} ms a frame, {}; {:.2f}x the checked)", 1e3 * median(turns.times[i]),
+                                            what[i], median(turns.ratios[i]));
+        results.push_back(r);
+    }
     return results;
 }
 
@@ -482,6 +546,9 @@ std::vector<Result> run_cases(int threads, const Options& options, const std::st
             results.push_back(r);
     if (wanted("direction"))
         for (const Result& r : direction_cases(sw, sh, threads, quick))
+            results.push_back(r);
+    if (wanted("write"))
+        for (const Result& r : write_cases(sw, sh, threads, quick))
             results.push_back(r);
     if (!options.reference && (wanted("e2e") || wanted("e2e_nowrite")))  // the CLI runs the fast path only
         for (const Result& r : e2e_cases(sw, sh, threads, inkplay))

@@ -1,5 +1,5 @@
 #pragma once
-// The benchmark cases of issue #4.
+// The benchmark cases: what each measures is in docs/performance.md.
 
 #include <string>
 #include <vector>
@@ -7,7 +7,7 @@
 namespace inkplay::bench {
 
 struct Result {
-    std::string name;  ///< full, stroke10, lbm, anchor, paper, follow, pigments, direction, e2e, e2e_nowrite
+    std::string name;  ///< full, stroke10, lbm, anchor, paper, follow, pigments, direction, write, e2e, e2e_nowrite
     int width = 0, height = 0, threads = 0;
     double mlups = 0;           ///< million site updates per second (median)
     double bytes_per_site = 0;  ///< per step, from sim/traffic.h

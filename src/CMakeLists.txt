@@ -37,7 +37,7 @@ target_link_libraries(inkplay_color PUBLIC inkplay_image PkgConfig::OCIO)
 
 # io/: OpenImageIO: sequences, frames in and out, textures; checkpoints of the model's state.
 add_library(inkplay_io STATIC io/sequence.cpp io/exr_header_check.cpp io/frame_reader.cpp io/frame_writer.cpp io/half_pixels.cpp io/textures.cpp
-  io/checkpoint.cpp io/output_lock.cpp)
+  io/checkpoint.cpp io/output_lock.cpp io/checked_file_output.cpp)
 target_link_libraries(inkplay_io PUBLIC inkplay_sim OpenImageIO::OpenImageIO)
 
 # motion/: renderers' motion vectors, decoded, and what carries a moving shot's paper.

@@ -238,11 +238,13 @@ OpenedShot open_shot(const Job& job, const ShotPlan& plan, const FrameSink& sink
         if (at.last_written)  // (named by this run's pattern: its folder may be another)
             before.push_back(sink.name_for(*at.last_written));
     }
+    // Only a run from the shot's start has the state such a frame was made from (a
+    // chunk continues a shot another task began), so it is not redone here.
     for (const std::string& name : before)
-        if (!io::is_complete_image(name))
+        if (const auto broken = io::decode_failure(name))
             throw Error(ErrorKind::input_missing, format("cannot resume from {}: {}, written before it, is missing or "
-                                                         "incomplete (run the frames again without --resume)",
-                                                         from, name));
+                                                         "does not decode ({}): run the frames again without --resume",
+                                                         from, name, *broken));
     reporter.info(format("resuming from {}: step {}, frame {}", from, step, at.next_frame));
     return opened;
 }
@@ -428,10 +430,23 @@ private:
         const std::string name = m_sink.name_for(frame.output_number);
         if (!m_job.write_output)
             m_reporter.progress(++m_done, total(), "(not written)", frame.output_number);
-        else if (m_job.skip_existing && io::is_complete_image(name))
+        else if (m_job.skip_existing && kept(name))
             m_reporter.progress(++m_done, total(), fs::filename(name) + " (exists, kept)", frame.output_number);
         else  // frames are written on their own thread while the next ones simulate
             m_writer.push(m_sink.capture(m_shot.simulation().state(), m_shot.simulation().params(), frame.output_number));
+    }
+
+    /// --skip-existing keeps a frame only if every pixel of it decodes; one that does
+    /// not (cut short by another program, a full disk under an older version) is
+    /// written again.
+    bool kept(const std::string& name)
+    {
+        if (!fs::exists(name))
+            return false;
+        const auto broken = io::decode_failure(name);
+        if (broken)
+            m_reporter.warning(format("{}: exists but does not decode ({}); written again", name, *broken));
+        return !broken;
     }
 
     const Job& m_job;

@@ -1,5 +1,6 @@
 #include "io/frame_writer.h"
 
+#include "io/checked_file_output.h"
 #include "io/half_pixels.h"
 
 #include "common/error.h"
@@ -16,6 +17,7 @@
 #include <cstring>
 #include <fcntl.h>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <signal.h>
 #include <sys/statvfs.h>
@@ -128,12 +130,22 @@ void sync_directory(const std::string& path)
     }
 }
 
-bool is_complete_image(const std::string& path)
+std::optional<std::string> decode_failure(const std::string& path)
 {
     if (!fs::exists(path))
-        return false;
+        return std::string("missing");
     auto in = OIIO::ImageInput::open(path);
-    return in && in->spec().width > 0;
+    if (!in)
+        return OIIO::geterror();
+    // Every pixel, in the file's own type: a truncated chunk or offset table fails
+    // here (the header alone reads).
+    const OIIO::ImageSpec& spec = in->spec();
+    std::vector<unsigned char> pixels(spec.image_bytes(true));
+    if (spec.width <= 0 || !in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeUnknown, pixels.data()) || in->has_error()) {
+        const std::string why = in->geterror();
+        return why.empty() ? std::string("its pixels do not decode") : why;
+    }
+    return std::nullopt;
 }
 
 namespace {
@@ -144,20 +156,6 @@ OIIO::TypeDesc type_of(const std::string& name)
     if (name == "uint16") return OIIO::TypeDesc::UINT16;
     if (name == "half") return OIIO::TypeDesc::HALF;
     return OIIO::TypeDesc::FLOAT;
-}
-
-/// Flushes the file's data to the device: a full disk shows up here at the latest.
-bool sync_file(const std::string& path, std::string& why)
-{
-    const int fd = ::open(path.c_str(), O_RDONLY);
-    if (fd < 0 || ::fsync(fd) != 0) {
-        why = std::strerror(errno);
-        if (fd >= 0)
-            ::close(fd);
-        return false;
-    }
-    ::close(fd);
-    return true;
 }
 
 /// Rows per write_scanlines call: whole line blocks of the EXR compressions (16 for
@@ -268,9 +266,19 @@ void write_frame_atomic(const std::string& path, const std::vector<OutputChannel
     auto out = OIIO::ImageOutput::create(path);
     if (!out)
         fail(0, "no image format for this file name (" + OIIO::geterror() + ")");
+    // Every byte goes through our checked proxy (checked_file_output.h); a format
+    // without proxies is written by its library and then decoded in full instead.
+    std::optional<CheckedFileOutput> file;
+    OIIO::Filesystem::IOProxy* proxy = nullptr;
+    if (out->supports("ioproxy")) {
+        proxy = &file.emplace(tmp);
+        if (file->failure())
+            fail(file->failure(), "");
+        spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    }
     errno = 0;
     if (!out->open(tmp, spec)) {
-        const int error = errno;
+        const int error = file && file->failure() ? file->failure() : errno;
         fail(error, out->geterror());
     }
     errno = 0;
@@ -282,10 +290,27 @@ void write_frame_atomic(const std::string& path, const std::vector<OutputChannel
         error = errno;
     if (why.empty())
         why = out->geterror();
-    if (!wrote || !closed || !why.empty())
+    if (file) {
+        const bool on_device = file->finish();
+        if (file->failure())  // the operating system's word first: it names the cause
+            error = file->failure();
+        if (!on_device && why.empty())
+            why = "a write to the file failed";
+    }
+    if (!wrote || !closed || !why.empty() || (file && file->failure()))
         fail(error, why);
-    if (!sync_file(tmp, why))
-        fail(errno, why);
+    if (!file) {
+        const int fd = ::open(tmp.c_str(), O_RDONLY);
+        if (fd < 0 || ::fsync(fd) != 0) {
+            error = errno;
+            if (fd >= 0)
+                ::close(fd);
+            fail(error, "");
+        }
+        ::close(fd);
+        if (const auto broken = decode_failure(tmp))
+            fail(0, "it does not read back whole (" + *broken + ")");
+    }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
         fail(errno, "rename");
     sync_directory(path);

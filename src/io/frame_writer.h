@@ -1,10 +1,12 @@
 #pragma once
 /// \file frame_writer.h
 /// Writes a frame so that no partial file ever stands under its final name: a temp
-/// file in the target folder, fsync, then rename.
+/// file in the target folder, every write and the fsync checked (checked_file_output.h),
+/// then rename.
 
 #include "image/plane.h"
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -54,8 +56,10 @@ std::string this_host();
 /// fsyncs the folder holding `path`: a rename into it is then durable.
 void sync_directory(const std::string& path);
 
-/// True when `path` exists and reads as a complete image header (for --skip-existing:
-/// our writes are atomic, so a file under a final name is whole).
-bool is_complete_image(const std::string& path);
+/// Why `path` is not a whole image ("missing", or the library's message when a pixel
+/// does not decode), or nothing when every pixel decodes. For the frames a run keeps
+/// (--skip-existing) or relies on (--resume): a file another program or an earlier
+/// version truncated still has a header that reads.
+std::optional<std::string> decode_failure(const std::string& path);
 
 }  // namespace inkplay::io
