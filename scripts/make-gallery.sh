@@ -32,6 +32,17 @@ for paper in xuan sized-xuan cold-press hot-press; do
   scripts/preview.sh "docs/images/paper-$paper.png" "$work/drop-$paper.exr" "$work/stroke-$paper.exr"
 done
 
+# Each paper's fibres (--aov grain) at 100 %: 300x200 sites of each preset, side by side.
+oiiotool --create 300x200 4 -d uint8 -o "$work/blank.tif"
+grains=()
+for paper in xuan sized-xuan cold-press hot-press; do
+  $ink "$work/blank.tif" --set simStepExit=1 --set stepsPerFrame=1 --set paper=$paper --aov grain \
+    --set alumTexture="$work/alum-$paper.tif" --set pinningTexture="$work/pin-$paper.tif" -o "$work/grain-$paper.#.exr" -q 2>/dev/null
+  oiiotool "$work/grain-$paper.0001.exr" --ch grain.Y --chnames Y -d uint8 -o "$work/grain-$paper.png"
+  grains+=("$work/grain-$paper.png")
+done
+oiiotool "${grains[@]}" --mosaic:pad=4 4x1 -d uint8 -o docs/images/grain.png
+
 # Wet-in-wet: a warm colour dropped into a wash that is still wet (frame 20 of 10 steps).
 last wet $g/wet_01.tif --set stepsPerFrame=10 --set simStepExit=200
 scripts/preview.sh docs/images/wet-in-wet.png "$work/wet.exr"

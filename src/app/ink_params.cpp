@@ -120,6 +120,7 @@ sim::PaperRecipe paper_recipe(const config::ParamSet& ps)
     recipe.fibre_length = r("fibreLength");
     recipe.fibre_length_spread = r("fibreLengthSpread");
     recipe.fibre_width = r("fibreWidth");
+    recipe.fibre_curl = r("fibreCurl");
     recipe.fibre_alignment = r("fibreAlignment");
     recipe.machine_direction = r("fibreDirection");
     recipe.floc_size = r("flocSize");

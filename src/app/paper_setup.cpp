@@ -30,7 +30,7 @@ std::string recipe_line(const config::ParamSet& params, int width, int height)
     std::string line = OIIO::Strutil::fmt::format("{}x{} paper={} seed={}", width, height, params.text("paper"),
                                                   params.integer("seed"));
     for (const char* key : {"paperDpi", "fibreDensity", "fibreLength", "fibreLengthSpread", "fibreWidth",
-                            "fibreAlignment", "fibreDirection", "flocSize", "flocStrength", "finesDensity",
+                            "fibreCurl", "fibreAlignment", "fibreDirection", "flocSize", "flocStrength", "finesDensity",
                             "finesLength", "alumDensity", "alumSize", "feltSize", "feltStrength"})
         line += OIIO::Strutil::fmt::format(" {}={}", key, params.written(key));
     return line;

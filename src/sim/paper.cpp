@@ -159,70 +159,156 @@ struct SegmentSet {
     float alignment, direction;
     const PeriodicNoise* formation;  ///< the density's factor (mean about 1), or nullptr
     float formation_strength;
+    float curl = 0;         ///< mean curl index (paper.h); 0: straight, even, blunt fragments
 };
 
+/// Log-normal sigma of a fibre's width, and of its curl index about the recipe's.
+constexpr float kWidthSpread = 0.35f;
+constexpr float kCurlSpread = 0.35f;
+/// The share of a fibre's length at either end over which it tapers to nothing.
+constexpr float kTaper = 0.3f;
+
+/// One segment's draw from its cell's random numbers: where its middle is, its mean
+/// heading, length, width factor (mean 1), and the turning of its heading from end to
+/// end with how the bend is spread along it.
+struct SegmentDraw {
+    float mx, my, heading, length, width, turning, bend;
+};
+
+/// The random streams of segment k of a cell: 32 of its own (its position, heading,
+/// length, width, curl, bend and whether its floc keeps it), apart from the counts'.
+std::uint64_t segment_stream(const SegmentSet& set, int k) { return (set.stream << 16) + 32 * std::uint64_t(k); }
+
+SegmentDraw draw_segment(std::uint64_t seed, int kx, int ky, int cx, int cy, int k, const CellGrid& grid,
+                         const SegmentSet& set)
+{
+    const std::uint64_t s = segment_stream(set, k);
+    SegmentDraw d;
+    d.mx = (float(cx) + random01(seed, kx, ky, s)) * grid.cell_w;
+    d.my = (float(cy) + random01(seed, kx, ky, s + 1)) * grid.cell_h;
+    const float turn = (random01(seed, kx, ky, s + 2) - 0.5f) * kPi * (1.f - set.alignment);
+    d.heading = set.direction + turn;
+    d.heading = d.heading > kPi ? d.heading - 2.f * kPi : d.heading < -kPi ? d.heading + 2.f * kPi : d.heading;
+    d.length = set.median_length * exp2_exact_everywhere(set.length_spread * normal(seed, kx, ky, s + 3) * 1.442695f);
+    d.width = 1.f;
+    d.turning = 0.f;
+    d.bend = 0.f;
+    if (set.curl > 0.f) {
+        // Width and curl index log-normal about their means (the width's mean 1).
+        d.width = exp2_exact_everywhere((kWidthSpread * normal(seed, kx, ky, s + 7) - 0.5f * kWidthSpread * kWidthSpread)
+                                        * 1.442695f);
+        const float curl = set.curl * exp2_exact_everywhere(kCurlSpread * normal(seed, kx, ky, s + 11) * 1.442695f);
+        // An arc turning by phi has a curl index phi/2 / sin(phi/2) - 1, about phi^2/24.
+        d.turning = std::min(std::sqrt(24.f * curl), 1.8f * kPi) * (random01(seed, kx, ky, s + 15) < 0.5f ? -1.f : 1.f);
+        d.bend = 2.f * (random01(seed, kx, ky, s + 16) - 0.5f);  // (|bend| <= 1: the curvature keeps its sign)
+    }
+    return d;
+}
+
+/// The sample points of a segment, a quarter site apart along it, and each one's
+/// weight: the heading turns as theta(u) = heading + turning/2 (u + bend (u^2 - 1/3)/2)
+/// for u from -1 to 1 (the curvature 1 + bend u, so the bend moves along the fibre),
+/// the points integrated from it and centred on the middle; a fibre tapers over its
+/// ends. The weights sum to intensity x width x length.
+void segment_samples(const SegmentDraw& d, float intensity, bool taper, std::vector<float>& px,
+                     std::vector<float>& py, std::vector<float>& weight)
+{
+    const int samples = std::max(1, int(4.f * d.length));
+    const float step = d.length / float(samples);
+    px.resize(size_t(samples));
+    py.resize(size_t(samples));
+    weight.resize(size_t(samples));
+    float x = 0.f, y = 0.f, sum_x = 0.f, sum_y = 0.f, sum_w = 0.f;
+    for (int n = 0; n < samples; ++n) {
+        const float u = (float(n) + 0.5f) / float(samples) * 2.f - 1.f;
+        float theta = d.heading + 0.5f * d.turning * (u + 0.5f * d.bend * (u * u - 1.f / 3.f));
+        while (theta > kPi)
+            theta -= 2.f * kPi;
+        while (theta < -kPi)
+            theta += 2.f * kPi;
+        float c, sn;
+        cos_sin(theta, c, sn);
+        // (half a step before the sample, half after: the path's midpoints)
+        x += (n ? 0.5f : 0.f) * step * c;
+        y += (n ? 0.5f : 0.f) * step * sn;
+        px[size_t(n)] = x;
+        py[size_t(n)] = y;
+        x += 0.5f * step * c;
+        y += 0.5f * step * sn;
+        sum_x += px[size_t(n)];
+        sum_y += py[size_t(n)];
+        weight[size_t(n)] = taper ? smoothstep(0.f, kTaper, 1.f - std::fabs(u)) : 1.f;
+        sum_w += weight[size_t(n)];
+    }
+    const float ox = d.mx - sum_x / float(samples), oy = d.my - sum_y / float(samples);
+    const float scale = intensity * d.width * d.length / std::max(sum_w, 1e-6f);
+    for (int n = 0; n < samples; ++n) {
+        px[size_t(n)] += ox;
+        py[size_t(n)] += oy;
+        weight[size_t(n)] *= scale;
+    }
+}
+
 /// The segments of `set` drawn into a density plane: each cell of a periodic grid
-/// holds a Poisson number of segments centred in it, no longer than the cell, so that
-/// a band of rows needs only the cells next to its own. Each band adds its segments
-/// in cell order, whatever the threads.
+/// holds a Poisson number of candidate segments centred in it, no longer than the
+/// cell, so that a band of rows needs only the cells next to its own; the formation
+/// keeps each with the chance its floc gives at the segment's middle (so flocs are
+/// finer than the cells). Each sample point is splatted bilinearly into the four
+/// sites around it. Each band adds its segments in cell order, whatever the threads.
+float longest_segment(const SegmentSet& set)
+{
+    return set.median_length * exp2_exact_everywhere(2.f * set.length_spread * 1.442695f);
+}
+
+/// f(draw) for each segment a cell keeps, in order.
+template <typename F>
+void for_each_segment(std::uint64_t seed, int cx, int cy, int kx, int ky, const CellGrid& grid, const SegmentSet& set,
+                      F&& f)
+{
+    // (the formation's factor is at most 2: candidates at twice the mean, kept at half)
+    const float most = set.formation ? 2.f : 1.f;
+    const int count = poisson(seed, kx, ky, set.stream, most * set.density * grid.cell_w * grid.cell_h);
+    const float max_length = std::min(grid.cell_w, grid.cell_h);
+    for (int k = 0; k < count; ++k) {
+        SegmentDraw d = draw_segment(seed, kx, ky, cx, cy, k, grid, set);
+        if (set.formation) {
+            const float floc = std::max(0.f, lerpf(1.f, 2.f * set.formation->at(d.mx, d.my), set.formation_strength));
+            if (random01(seed, kx, ky, segment_stream(set, k) + 17) * most >= floc)
+                continue;
+        }
+        d.length = std::min(d.length, max_length);
+        f(d);
+    }
+}
+
 Plane draw_segments(int width, int height, std::uint64_t seed, const SegmentSet& set)
 {
-    const float longest = set.median_length * exp2_exact_everywhere(2.f * set.length_spread * 1.442695f);
-    const CellGrid grid(width, height, longest);
-    const float mean_count = set.density * grid.cell_w * grid.cell_h;
-    const float max_half = 0.5f * std::min(grid.cell_w, grid.cell_h);
+    const CellGrid grid(width, height, longest_segment(set));
     Plane out(width, height);
     for_each_band(height, [&](int y0, int y1) {
+        std::vector<float> px, py, weight;
         grid.for_band(y0, y1, [&](int cx, int cy, int kx, int ky, bool near) {
-            float mean = mean_count;
-            if (set.formation)
-                mean *= std::max(0.f, lerpf(1.f, 2.f * set.formation->at((float(kx) + 0.5f) * grid.cell_w,
-                                                                          (float(ky) + 0.5f) * grid.cell_h),
-                                            set.formation_strength));
-            const int count = poisson(seed, kx, ky, set.stream, mean);
-            for (int k = 0; k < count; ++k) {
-                const std::uint64_t s = set.stream + 16 + 16 * std::uint64_t(k);
-                const float mx = (float(cx) + random01(seed, kx, ky, s)) * grid.cell_w;
-                const float my = (float(cy) + random01(seed, kx, ky, s + 1)) * grid.cell_h;
-                const float turn = (random01(seed, kx, ky, s + 2) - 0.5f) * kPi * (1.f - set.alignment);
-                float angle = set.direction + turn;
-                angle = angle > kPi ? angle - 2.f * kPi : angle < -kPi ? angle + 2.f * kPi : angle;
-                float c, sn;
-                cos_sin(angle, c, sn);
-                const float length =
-                    set.median_length * exp2_exact_everywhere(set.length_spread * normal(seed, kx, ky, s + 3) * 1.442695f);
-                const float half = std::min(0.5f * length, max_half);
-                // Samples every quarter site along the segment, each splatted
-                // bilinearly into the four sites around it; only those that can reach
-                // the band's rows are visited (the rest would add nothing here).
-                const int samples = std::max(1, int(8.f * half));
-                const float weight = set.intensity * (2.f * half) / float(samples);
-                int first = 0, last = samples - 1;
-                const float rise = half * sn;  // dy / dt
-                if (near && std::fabs(rise) * float(samples) > 1.f) {
-                    // py = my + t rise - 0.5 must lie in [y0 - 1, y1) (the cell is placed
-                    // next to the band: no wrapped copy of its rows reaches it)
-                    const float ta = (float(y0) - 0.5f - my) / rise, tb = (float(y1) + 0.5f - my) / rise;
-                    const float lo = std::min(ta, tb), hi = std::max(ta, tb);
-                    first = std::max(first, int(std::floor((lo + 1.f) * 0.5f * float(samples) - 0.5f)) - 1);
-                    last = std::min(last, int(std::ceil((hi + 1.f) * 0.5f * float(samples) - 0.5f)) + 1);
-                }
-                for (int n = first; n <= last; ++n) {
-                    const float t = (float(n) + 0.5f) / float(samples) * 2.f - 1.f;
-                    const float px = mx + t * half * c - 0.5f, py = my + t * half * sn - 0.5f;
-                    const int ix = int(std::floor(px)), iy = int(std::floor(py));
-                    const float fx = px - float(ix), fy = py - float(iy);
+            for_each_segment(seed, cx, cy, kx, ky, grid, set, [&](const SegmentDraw& d) {
+                // Its reach in rows: a band far from it skips it (the cell is placed
+                // next to the band: no wrapped copy of its rows reaches it).
+                if (near && (d.my + 0.5f * d.length + 1.f < float(y0) || d.my - 0.5f * d.length - 1.f > float(y1)))
+                    return;
+                segment_samples(d, set.intensity, set.curl > 0.f, px, py, weight);
+                for (size_t n = 0; n < px.size(); ++n) {
+                    const float sx = px[n] - 0.5f, sy = py[n] - 0.5f;
+                    const int ix = int(std::floor(sx)), iy = int(std::floor(sy));
+                    const float fx = sx - float(ix), fy = sy - float(iy);
                     for (int dy = 0; dy < 2; ++dy) {
                         const int yy = wrap(iy + dy, height);
                         if (yy < y0 || yy >= y1)
                             continue;
                         float* row = out.row(yy);
                         const float wy = dy ? fy : 1.f - fy;
-                        row[wrap(ix, width)] += weight * (1.f - fx) * wy;
-                        row[wrap(ix + 1, width)] += weight * fx * wy;
+                        row[wrap(ix, width)] += weight[n] * (1.f - fx) * wy;
+                        row[wrap(ix + 1, width)] += weight[n] * fx * wy;
                     }
                 }
-            }
+            });
         });
     });
     return out;
@@ -300,23 +386,59 @@ Plane make_relief(const Plane& grain, std::uint64_t seed, const PaperRecipe& r)
     return out;
 }
 
+/// Formation: the density of fibres follows a cloud of flocs.
+PeriodicNoise formation_of(int width, int height, std::uint64_t seed, const PaperRecipe& r)
+{
+    return PeriodicNoise(width, height, seed, kFlocStream, std::max(r.floc_size * r.sites_per_mm(), 2.f), 2);
+}
+
+/// The fibres of the grain, in sites.
+SegmentSet fibre_set(const PaperRecipe& r, const PeriodicNoise& formation)
+{
+    const float spm = r.sites_per_mm();
+    return {kFibreStream,
+            r.fibre_density / (spm * spm),
+            r.fibre_length * spm,
+            r.fibre_length_spread,
+            std::min(1.f, r.fibre_width * spm),  // a site-wide line at most
+            r.fibre_alignment,
+            r.machine_direction * kPi / 180.f,
+            &formation,
+            r.floc_strength,
+            std::max(r.fibre_curl, 1e-4f)};  // (the grain's fibres always taper)
+}
+
 }  // namespace
+
+std::vector<FibrePath> sample_fibres(int width, int height, std::uint64_t seed, const PaperRecipe& r, int count)
+{
+    const PeriodicNoise formation = formation_of(width, height, seed, r);
+    const SegmentSet set = fibre_set(r, formation);
+    const CellGrid grid(width, height, longest_segment(set));
+    std::vector<FibrePath> fibres;
+    grid.for_band(0, height, [&](int cx, int cy, int kx, int ky, bool) {
+        for_each_segment(seed, cx, cy, kx, ky, grid, set, [&](const SegmentDraw& d) {
+            if (int(fibres.size()) >= count)
+                return;
+            FibrePath& f = fibres.emplace_back();
+            segment_samples(d, set.intensity, true, f.x, f.y, f.weight);
+        });
+    });
+    return fibres;
+}
 
 PaperTextures generate_paper(int width, int height, std::uint64_t seed, const PaperRecipe& r)
 {
     const float spm = r.sites_per_mm(), area = spm * spm;  // sites per mm, per mm^2
     const float direction = r.machine_direction * kPi / 180.f;
     PaperTextures paper;
-    // Formation: the density of fibres follows a cloud of flocs.
-    const PeriodicNoise formation(width, height, seed, kFlocStream, std::max(r.floc_size * spm, 2.f), 2);
-    const float fibre_width = std::min(1.f, r.fibre_width * spm);  // a site-wide line at most
-    paper.grain = draw_segments(width, height, seed,
-                                {kFibreStream, r.fibre_density / area, r.fibre_length * spm, r.fibre_length_spread,
-                                 fibre_width, r.fibre_alignment, direction, &formation, r.floc_strength});
+    const PeriodicNoise formation = formation_of(width, height, seed, r);
+    const SegmentSet fibres = fibre_set(r, formation);
+    paper.grain = draw_segments(width, height, seed, fibres);
     // The grain is the share of a site that fibres cover: 1 - exp(-density / d1),
     // d1 about what one fibre adds along its middle (half its width: the bilinear
     // splat spreads it over two sites).
-    to_coverage(paper.grain, 0.5f * fibre_width);
+    to_coverage(paper.grain, 0.5f * fibres.intensity);
     // The pinning texture is the paper's resistance to wetting (it raises the pinning
     // threshold, eq. 13): high in the voids, low along the fibres and the fines,
     // which wick, so that a front runs ahead along them and stops between them.

@@ -1,8 +1,8 @@
 #pragma once
 /// \file paper.h
 /// The paper (docs/model.md "Paper"): MoXi's fibre network, generated. Fibres are
-/// segments of random position, orientation and length, laid with a cloudy
-/// formation (flocculation); their density is the grain G that blocks the flow
+/// smooth curves of random position, orientation, length, width and curl, tapering
+/// at their ends, laid with a cloudy formation (flocculation); their density is the grain G that blocks the flow
 /// (eq. 10), the fibres and short fragments of them ("fines") wick, so the pinning
 /// texture P, the paper's resistance to wetting (eq. 13), is low along them and high
 /// in the voids; sizing makes the alum dots A, and fibre density with a felt-like
@@ -15,6 +15,7 @@
 #include "sim/planes.h"
 
 #include <cstdint>
+#include <vector>
 
 namespace inkplay::sim {
 
@@ -25,6 +26,7 @@ struct PaperRecipe {
     float fibre_length = 1.5f;       ///< median length, mm
     float fibre_length_spread = 0.5f;  ///< log-normal sigma of the length
     float fibre_width = 0.04f;       ///< mm (thinner than a site: drawn fainter)
+    float fibre_curl = 0.12f;        ///< mean curl index: contour length / end-to-end distance - 1
     float fibre_alignment = 0;       ///< 0 any orientation .. 1 all along the machine direction
     float machine_direction = 0;     ///< degrees from the x axis
     float floc_size = 3;             ///< mm: the scale of the cloudy formation
@@ -48,5 +50,15 @@ struct PaperTextures {
 };
 
 PaperTextures generate_paper(int width, int height, std::uint64_t seed, const PaperRecipe& recipe);
+
+/// A fibre's centre line as generate_paper draws it into the grain: points a quarter
+/// site apart, in sites, and what each adds to the grain (its width there: the fibre
+/// tapers over its ends).
+struct FibrePath {
+    std::vector<float> x, y, weight;
+};
+/// The first `count` fibres of the grain generate_paper makes (fewer on a small
+/// canvas), for measuring their shapes (curl index, widths).
+std::vector<FibrePath> sample_fibres(int width, int height, std::uint64_t seed, const PaperRecipe& recipe, int count);
 
 }  // namespace inkplay::sim

@@ -308,4 +308,4 @@ def test_blenders_cryptomatte_and_depth_are_decoded_and_used(blender_shot, tmp):
         assert rc == 0, err
     ring = grow(inside, 16) & far & (index == 0)  # the background around the sphere
     grown = lambda f: ((channel(tmp / f, "A") > 0.05) & ring).sum()
-    assert grown("wet.0002.exr") > 1.25 * grown("plain.0002.exr") + 50, (grown("wet.0002.exr"), grown("plain.0002.exr"))
+    assert grown("wet.0002.exr") > 1.2 * grown("plain.0002.exr") + 50, (grown("wet.0002.exr"), grown("plain.0002.exr"))

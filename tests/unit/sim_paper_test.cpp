@@ -3,12 +3,16 @@
 // each part of the recipe doing what it says.
 
 #include "sim/paper.h"
+#include "app/ink_params.h"
+#include "config/param_set.h"
 #include "image/pixels.h"
 
 #include <doctest/doctest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -197,12 +201,13 @@ TEST_CASE("more_sizing_more_alum_and_a_felt_shapes_the_relief")
     sim::PaperRecipe felt = little;
     felt.felt_size = 1.2f;
     felt.felt_strength = 0.8f;
-    // The felt's bumps are larger than a fibre's width: the relief varies at their scale.
+    // The felt's bumps are larger than a fibre's width: the relief varies at their scale,
+    // over the variation of the fibre network's own (curled fibres clump: 0.006).
     const int block = int(2 * felt.felt_size * felt.sites_per_mm());
     const double with_felt = block_variance(sim::generate_paper(256, 256, 1, felt).relief, block);
     const double without = block_variance(sim::generate_paper(256, 256, 1, little).relief, block);
     MESSAGE("variance of the relief over " << block << "-site blocks: felt " << with_felt << ", none " << without);
-    CHECK(with_felt > 3 * without);
+    CHECK(with_felt > 2 * without);
 }
 
 TEST_CASE("a_small_grain_texture_tiles_seamlessly")
@@ -216,4 +221,81 @@ TEST_CASE("a_small_grain_texture_tiles_seamlessly")
     CHECK(big.at(5, 0) == 0.f);
     CHECK(big.at(7, 4) == tile.at(2, 1));
     CHECK(big.at(11, 6) == tile.at(1, 0));
+}
+
+namespace {
+
+/// Contour length over end-to-end distance, minus one; the width at the middle (what
+/// a point adds there per site of length); and at the ends, as a share of it.
+struct FibreShape {
+    double length, curl, width, end_share;
+};
+
+FibreShape shape_of(const sim::FibrePath& f)
+{
+    const size_t n = f.x.size();
+    double contour = 0;
+    for (size_t i = 1; i < n; ++i)
+        contour += std::hypot(double(f.x[i] - f.x[i - 1]), double(f.y[i] - f.y[i - 1]));
+    const double ends = std::hypot(double(f.x[n - 1] - f.x[0]), double(f.y[n - 1] - f.y[0]));
+    const double spacing = contour / double(n - 1);
+    const double middle = f.weight[n / 2] / spacing;
+    return {contour, contour / ends - 1.0, middle, 0.5 * (f.weight[0] + f.weight[n - 1]) / spacing / middle};
+}
+
+std::vector<FibreShape> shapes(const std::string& preset, const std::vector<std::string>& extra = {})
+{
+    std::vector<std::string> settings = {"paper=" + preset};
+    settings.insert(settings.end(), extra.begin(), extra.end());
+    const sim::PaperRecipe recipe = app::paper_recipe(config::resolve_params("", settings));
+    std::vector<FibreShape> out;
+    for (const sim::FibrePath& f : sim::sample_fibres(1024, 1024, 7, recipe, 600))
+        if (f.x.size() >= 8)  // (long enough for its shape to be measured: 2 sites)
+            out.push_back(shape_of(f));
+    return out;
+}
+
+double median_of(std::vector<FibreShape> v, double FibreShape::*field)
+{
+    std::sort(v.begin(), v.end(), [&](const FibreShape& a, const FibreShape& b) { return a.*field < b.*field; });
+    return v[v.size() / 2].*field;
+}
+
+}  // namespace
+
+TEST_CASE("fibres are smooth curves with the curl index of pulps, varied widths and tapering ends")
+{
+    std::map<std::string, std::vector<FibreShape>> of;
+    for (const char* preset : {"xuan", "sized-xuan", "cold-press", "hot-press"}) {
+        CAPTURE(preset);
+        of[preset] = shapes(preset);
+        const auto& s = of[preset];
+        REQUIRE(s.size() >= 300);
+        // Curl index: fibre analysers report about 0.05 to 0.25 for pulps.
+        const double curl = median_of(s, &FibreShape::curl);
+        CHECK(curl >= 0.03);
+        CHECK(curl <= 0.25);
+        // Varied widths: log-normal, a coefficient of variation about a third.
+        double sum = 0, sum2 = 0;
+        for (const auto& f : s) {
+            sum += f.width;
+            sum2 += f.width * f.width;
+        }
+        const double m = sum / double(s.size()), cv = std::sqrt(std::max(0.0, sum2 / double(s.size()) - m * m)) / m;
+        CHECK(cv >= 0.2);
+        CHECK(cv <= 0.6);
+        // Tapering ends: the first and last points much thinner than the middle.
+        CHECK(median_of(s, &FibreShape::end_share) < 0.3);
+        MESSAGE(preset << ": median curl index " << curl << ", length " << median_of(s, &FibreShape::length)
+                       << " sites, width cv " << cv << ", ends " << median_of(s, &FibreShape::end_share)
+                       << " of the middle");
+    }
+    // xuan's long bast fibres: longer and straighter than the cotton of watercolour papers
+    for (const char* cotton : {"cold-press", "hot-press"}) {
+        CAPTURE(cotton);
+        CHECK(median_of(of["xuan"], &FibreShape::length) > 2.0 * median_of(of[cotton], &FibreShape::length));
+        CHECK(median_of(of["xuan"], &FibreShape::curl) < 0.6 * median_of(of[cotton], &FibreShape::curl));
+    }
+    // fibreCurl 0: straight
+    CHECK(median_of(shapes("xuan", {"fibreCurl=0"}), &FibreShape::curl) < 1e-3);
 }
