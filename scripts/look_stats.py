@@ -141,6 +141,29 @@ def stain_stats(D):
     return stats
 
 
+def radius_harmonics(D, folds=(4, 8), bins=180):
+    """Isotropy (docs/look.md): the stain's radius r(theta) from its centre of mass (the
+    farthest boundary site in each of `bins` sectors), and the amplitude of its n-fold
+    harmonics over the mean radius. A lattice that shows makes a stain squarish (4) or
+    octagonal (8)."""
+    stain = D > 0.1 * float(D.max())
+    yy, xx = np.nonzero(stain)
+    cy, cx = yy.mean(), xx.mean()
+    ey, ex = np.nonzero(boundary(stain))
+    sector = ((np.arctan2(ey - cy, ex - cx) + math.pi) / (2 * math.pi) * bins).astype(int) % bins
+    radius = np.hypot(ey - cy, ex - cx)
+    r = np.full(bins, np.nan)
+    for b in range(bins):
+        if (sector == b).any():
+            r[b] = radius[sector == b].max()
+    r = np.where(np.isnan(r), np.nanmean(r), r)
+    spectrum = np.fft.rfft(r) / bins
+    out = {"mean_radius": float(r.mean())}
+    for n in folds:
+        out["harmonic_%d" % n] = float(2 * abs(spectrum[n]) / r.mean())
+    return out
+
+
 def seams(D, row, joints, half_width=4, trend=8, window=2):
     """Seams of a horizontal stroke whose frames joined at the given columns.
 
@@ -175,6 +198,9 @@ TARGETS = {  # docs/look.md: what ink on absorbent paper shows
     "edge_darkening": ">= 1.15",
     "texture": ">= 0.04",
     "seam_ratio": "<= 1.5",
+    "crust": "<= 0.005",
+    "harmonic_4": "<= 0.01",
+    "harmonic_8": "<= 0.01",
 }
 
 
@@ -184,6 +210,7 @@ def main(argv=None):
     ap.add_argument("--space", default="acescg", choices=sorted(LUMINANCE), help="an EXR frame's primaries")
     ap.add_argument("--stroke", type=int, metavar="ROW", help="centre row of a horizontal stroke")
     ap.add_argument("--joints", help="columns where consecutive frames' stamps joined (comma separated)")
+    ap.add_argument("--harmonics", action="store_true", help="the radius' 4- and 8-fold harmonics (isotropy)")
     ap.add_argument("--json", action="store_true", help="one JSON object on stdout")
     args = ap.parse_args(argv)
     D = read_density(args.frame, args.space)
@@ -192,6 +219,8 @@ def main(argv=None):
         if not args.joints:
             ap.error("--stroke needs --joints")
         stats.update(seams(D, args.stroke, [int(v) for v in args.joints.split(",")]))
+    if args.harmonics:
+        stats.update(radius_harmonics(D))
     if args.json:
         json.dump(stats, sys.stdout)
         print()

@@ -49,3 +49,17 @@ def test_tone_is_kept_a_mid_tone_never_becomes_a_flat_saturated_fill(tmp):
     assert cores[0] < cores[1] < cores[2]  # darker in, darker out
     assert cores[1] < 0.9  # a mid-tone is not saturated
     assert cores[2] - cores[0] > 0.15  # and the tones stay apart
+
+
+def test_a_drop_on_blank_paper_dries_round_the_lattice_does_not_show(tmp):
+    """Isotropy (docs/look.md): on paper=blank nothing but the model shapes the stain; its
+    radius' 4- and 8-fold harmonics (a square or octagonal lattice showing) at most 1 % of
+    the mean radius, at two sizes and two inks."""
+    for name, rgb, diameter in (("blue", WASH, 100), ("sepia", (0.62, 0.42, 0.3), 70)):
+        drop(tmp / (name + ".tif"), rgb, diameter=diameter)
+        D, _ = dried(tmp, name, tmp / (name + ".tif"), "paper=blank")  # (its shape is set: dry or not)
+        h = look_stats.radius_harmonics(D)
+        print(name, h)
+        assert h["mean_radius"] > 0.6 * diameter  # it spread (the harmonics of a stain, not of the stamp)
+        assert h["harmonic_4"] <= 0.01, name
+        assert h["harmonic_8"] <= 0.01, name
