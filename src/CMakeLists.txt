@@ -18,7 +18,7 @@ add_library(inkplay_sim STATIC
   sim/state.cpp sim/stamp.cpp sim/paper.cpp sim/simulation.cpp sim/render.cpp
   sim/deposit.cpp sim/seep.cpp sim/blocking.cpp sim/collide.cpp sim/stream.cpp
   sim/macroscopic.cpp sim/transport.cpp sim/fixture.cpp sim/traffic.cpp
-  sim/carry.cpp sim/carried_paper.cpp sim/paper_blend.cpp sim/warp.cpp sim/site_params.cpp
+  sim/carry.cpp sim/carried_paper.cpp sim/plane_sums.cpp sim/paper_blend.cpp sim/warp.cpp sim/site_params.cpp
   sim/pigments.cpp sim/palette_fit.cpp sim/pigment_exchange.cpp
   sim/fast/blocking.cpp sim/fast/collide.cpp sim/fast/deposit.cpp sim/fast/seep.cpp sim/fast/stream.cpp sim/fast/macroscopic.cpp)
 # The kernels are written as selects. Two flags that change no value let the compiler

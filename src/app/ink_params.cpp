@@ -37,6 +37,7 @@ sim::InkParams ink_params(const config::ParamSet& ps)
     p.pigment_diffusion = r("pigmentDiffusion");
     p.varsigma = r("varsigma");
     p.eta = r("eta");
+    p.fibre_fixture = r("fibreFixture");
     p.mu = r("mu");
     p.xi = r("xi");
     p.boundary_trimming = ps.boolean("boundaryTrimming");

@@ -27,7 +27,7 @@ std::vector<Preset> papers()
         {"cold-press", "watercolour paper, sized and textured: a felt surface, crisper edges",
          {{"fibreDensity", "3"}, {"fibreLength", "1"}, {"fibreWidth", "0.04"}, {"fibreCurl", "0.15"}, {"flocSize", "2"},
           {"flocStrength", "0.3"}, {"finesDensity", "1"}, {"alumDensity", "4"}, {"feltSize", "1.2"},
-          {"feltStrength", "0.7"}, {"k1", "0.05"}, {"k2", "0.2"}, {"k4", "0.3"}, {"q1", "0.12"}, {"q3", "0.2"},
+          {"feltStrength", "0.7"}, {"fibreFixture", "0.4"}, {"k1", "0.05"}, {"k2", "0.2"}, {"k4", "0.3"}, {"q1", "0.12"}, {"q3", "0.2"},
           {"epsilonS", "0.0015"}}},
         {"hot-press", "watercolour paper, sized and smooth: the least spread, the crispest edges",
          {{"fibreDensity", "3"}, {"fibreLength", "0.8"}, {"fibreWidth", "0.04"}, {"fibreCurl", "0.12"}, {"flocSize", "1.5"},

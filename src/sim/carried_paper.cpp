@@ -3,7 +3,7 @@
 #include "common/error.h"
 #include "image/vector_clones.h"
 #include "sim/math.h"
-#include "sim/stream_link.h"
+#include "sim/plane_sums.h"
 
 #include <algorithm>
 #include <cmath>
@@ -38,20 +38,6 @@ inline float sample(const Plane& t, const Tap& x, const Tap& y)
     const float a = t.at(x.lo, y.lo), b = t.at(x.hi, y.lo), c = t.at(x.lo, y.hi), d = t.at(x.hi, y.hi);
     const float top = a + x.f * (b - a), bottom = c + x.f * (d - c);
     return top + y.f * (bottom - top);
-}
-
-/// The mean of a texture, summed by rows in a fixed order (the same bits for any
-/// thread count).
-double mean_of(const Plane& t)
-{
-    std::vector<double> rows(size_t(t.height()));
-    // (each row in row_sum's fixed order: sixteen partial sums in flight, not one chain
-    // of dependent additions: four textures a carry)
-    parallel_for_index(rows.size(), [&](size_t y) { rows[y] = row_sum(t.row(int(y)), t.width()); });
-    double sum = 0;
-    for (double r : rows)
-        sum += r;
-    return sum / (double(t.width()) * t.height());
 }
 
 /// Whether one of a row's n values is above `threshold`.

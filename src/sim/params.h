@@ -43,6 +43,7 @@ struct InkParams {
     float eta = 0;
     float mu = 0;
     float xi = 0;
+    float fibre_fixture = 0;  ///< 0 .. 1: how much slower pigment settles between the fibres than on them
     // MoXi's boundary trimming (render only)
     bool boundary_trimming = false;
     float trim_scale = 0;  ///< rscale

@@ -74,15 +74,18 @@ void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books);
 /// The fraction of the pigment in play at a site that settles this step (MoXi's
 /// procedure, and the pigment of a drying film).
 float fixture_rate(float rho_prev, float rho, float glue, float evaporated, const InkParams& p);
-/// The same with the rates given (a site's, where art direction gives them per site).
-inline float fixture_rate(float rho_prev, float rho, float glue, float evaporated, float mu, float xi, float eta)
+/// The same with the rates given (a site's, where art direction gives them per site),
+/// and `on_fibres`, the share of MoXi's rate that holds at the site (pigment adsorbs on
+/// fibres: 1 on them, less between them; fibre_settling()).
+inline float fixture_rate(float rho_prev, float rho, float glue, float evaporated, float mu, float xi, float eta,
+                          float on_fibres = 1.f)
 {
     // MoXi's fixture procedure: the fraction of water that left this step...
     const float loss = std::max(rho_prev - rho, 0.f);
     float F = rho_prev > 0.f ? loss / rho_prev : 0.f;
-    // ...settles its pigment, faster in shallow water and with more glue...
+    // ...settles its pigment, faster in shallow water and with more glue, on fibres...
     const float mu_star = clampf(mu + xi * glue, 0.f, 1.f);
-    F = std::max(F * (1.f - smoothstep(0.f, mu_star, rho)), eta);
+    F = std::max(F * (1.f - smoothstep(0.f, mu_star, rho)), eta * on_fibres);
     // ...and a film that lost more water to the air this step than it kept is drying
     // out: the pigment of the excess settles (the suspended concentration, which
     // rises as water evaporates and leaves its pigment, at most doubles in a step).
@@ -91,6 +94,17 @@ inline float fixture_rate(float rho_prev, float rho, float glue, float evaporate
     if (!(rho > 0.f))
         F = 1.f;
     return std::min(F, 1.f);
+}
+
+/// The share of MoXi's fixture rate eta at a site of grain G (the share of it fibres
+/// cover), on a paper of mean grain `grain_mean`: pigment adsorbs on fibres, so it
+/// settles faster on them than in the voids between them, 1 - fibre_fixture (1 - G),
+/// over that share's mean on the paper, so that eta stays the paper's mean rate (what
+/// MoXi calibrated; less of it would carry more pigment to the rims). Blank paper
+/// (G = 1) settles as MoXi has it.
+inline float fibre_settling(float fibre_fixture, float grain, float grain_mean)
+{
+    return (1.f - fibre_fixture * (1.f - grain)) / (1.f - fibre_fixture * (1.f - grain_mean));
 }
 
 /// The site x + dx, y + dy: false when it is outside a closed canvas; on a periodic

@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "sim/fast/kernels.h"
+#include "sim/plane_sums.h"
 #include "sim/site_params.h"
 #include "sim/transport.h"
 
@@ -202,6 +203,9 @@ void Simulation::step()
     State& st = m_state;
     const InkParams& p = m_params;
     plan_step();
+    // (the paper's mean grain now: a carry or a fresh paper fading in changes it)
+    if (p.fibre_fixture > 0.f && !st.grain.empty())
+        st.grain_mean = float(mean_of(st.grain));
     for (int t : m_active) {
         m_books[t] = {};
         m_books[t].count_evaporation = m_count_evaporation;

@@ -87,6 +87,9 @@ struct State {
     // Paper: grain G, alum A, pinning P and the surface height (Curtis' h, for
     // granulation and dry-brush), all in [0, 1].
     Plane grain, alum, pinning, relief;
+    /// The mean of `grain`, derived at the start of every step (Simulation::step) for
+    /// the fixture on fibres (fibre_settling()); not saved: it is the planes'.
+    float grain_mean = 1;
     // Per-step derived fields (kept for inspection: --aov kappa).
     Plane kappa;
     MaskPlane pinned;     ///< 1 where the site is a pinning site this step

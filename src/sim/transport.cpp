@@ -296,6 +296,7 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
         float* h = st.h.row(y);
         float* trim = st.rho_trim.row(y);
         const float *mu = site_row(p.mu_at, y), *xi = site_row(p.xi_at, y), *eta = site_row(p.eta_at, y);
+        const float* grain = st.grain.row(y);
         float* rate = rates_row.data() - tile.x0;
         float* fixed = fixed_row.data() - tile.x0;
         std::uint8_t* touched = touched_row.data() - tile.x0;
@@ -309,7 +310,8 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
             // The water the pigment was carried in: what is here and what went to the air.
             const float water = rho[x] + evaporated[x];
             rate[x] = wet ? fixture_rate(rho_prev[x], rho[x], glue_amount[x] / water, evaporated[x],
-                                         at_site(mu, p.mu, x), at_site(xi, p.xi, x), at_site(eta, p.eta, x))
+                                         at_site(mu, p.mu, x), at_site(xi, p.xi, x), at_site(eta, p.eta, x),
+                                         fibre_settling(p.fibre_fixture, grain[x], st.grain_mean))
                           : 1.f;
             fixed[x] = 0.f;
         }

@@ -101,10 +101,12 @@ def dried_wash(tmp, pigment, *sets, steps=4000, name=None):
 def test_granulating_pigment_settles_in_the_papers_valleys(tmp, paper):
     # (On xuan papers the height is the fibres' density, on cold-press a felt.)
     # Granulation alone: the relief's uneven drying (on, unless set, for a palette whose
-    # pigments do not granulate: it draws ink to the peaks, r ~ +0.9) off for both.
+    # pigments do not granulate: it draws ink to the peaks, r ~ +0.9) and the faster
+    # settling on fibres (fibreFixture: every pigment on the fibres, r 0.71 on
+    # sized-xuan, where the height is the fibres') off for both.
     r = {}
     for pigment in ("flat-blue", "granular-blue"):
-        px, spec = dried_wash(tmp, pigment, "paper=" + paper, "epsilonRelief=0")
+        px, spec = dried_wash(tmp, pigment, "paper=" + paper, "epsilonRelief=0", "fibreFixture=0")
         assert layer(px, spec, "water.Y").max() == 0  # dried
         core = (slice(40, 120), slice(40, 120))
         d, height = density(px)[core].ravel(), layer(px, spec, "height.Y")[core].ravel()

@@ -1,7 +1,9 @@
 """Papers differ as they do in life: on raw rice paper (xuan) a drop spreads further,
 with more feathery fronts, than on smooth watercolour paper (hot-press); every preset
 dries a drop in time."""
-from conftest import DRY_BY, dried, drop, look_stats
+import numpy as np
+
+from conftest import DRY_BY, dried, drop, look_stats, write_image
 
 WASH = (0.45, 0.5, 0.62)
 
@@ -31,3 +33,29 @@ def test_the_blank_paper_is_the_thesis_uniform_one(tmp):
     s = look_stats.stain_stats(D)
     print(s)
     assert s["boundary_dimension"] < 1.12  # no fibres: smooth fronts
+
+
+def test_a_flat_wash_dried_shows_its_paper_and_blank_stays_flat(tmp):
+    """A frame-filling wash of one colour, dried: the paper shows through its own
+    mechanisms (pigment adsorbs on fibres faster than between them, fibreFixture; the
+    relief dries unevenly), std / mean of D in its middle at least 0.02 on the xuan
+    papers, 0.04 on cold-press; blank stays flat; the frame's edges are as dark as the
+    middle (no front, no rim where the wash meets the frame)."""
+    img = np.zeros((160, 200, 4), np.float32)
+    img[..., :3] = (0.3, 0.35, 0.75)
+    img[..., 3] = 1
+    write_image(str(tmp / "wash.tif"), img)
+    least = {"xuan": 0.02, "sized-xuan": 0.02, "cold-press": 0.04, "hot-press": 0.02}
+    for paper in ("xuan", "sized-xuan", "cold-press", "hot-press", "blank"):
+        D, water = dried(tmp, "wash-" + paper, tmp / "wash.tif", "paper=" + paper, steps=3000)
+        assert water.max() == 0 or paper == "blank", paper  # (blank, the thesis' paper, dries slower: flat all along)
+        middle = D[40:120, 50:150]
+        texture = middle.std() / middle.mean()
+        edges = np.r_[D[:3].ravel(), D[-3:].ravel(), D[:, :3].ravel(), D[:, -3:].ravel()].mean()
+        print(paper, "wash texture %.4f, edges %.4f, middle %.4f" % (texture, edges, D[8:-8, 8:-8].mean()))
+        if paper == "blank":
+            assert texture < 1e-3
+        else:
+            assert texture >= least[paper], paper
+            assert texture <= 0.15, paper  # the paper shows, it does not take over
+        assert abs(edges / D[8:-8, 8:-8].mean() - 1) < 0.02, paper

@@ -5,6 +5,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <vector>
 
 using namespace inkplay;
@@ -120,6 +121,70 @@ TEST_CASE("the_fixture_rate_obeys_moxi")
         }
         CHECK(sim::fixture_rate(rho_prev, 0.f, 0.1f, 0.f, p) == 1.f);  // dry: everything settles
     }
+}
+
+namespace {
+
+/// A frame-filling wash (the canvas walls bounce it back: no front), run until dry; the fixture's first pigment
+/// and how much of it the wash deposited.
+image::Plane dried_wash(sim::InkParams p, bool blank, double& deposited)
+{
+    const int n = 64;
+    sim::Simulation sim(n, n, p);
+    if (blank)
+        uniform_paper(sim, 1.f);
+    else
+        textured_paper(sim, 5);
+    const sim::Stamp wash = disc_stamp(n, n, n / 2, n / 2, float(n), 0.5f);
+    deposited = sum(wash.water) * 0.6;
+    sim.deposit(wash);
+    for (int i = 0; i < 4000 && count_above(sim.state().rho, 0.f) + count_above(sim.state().s, 0.f); ++i)
+        sim.step();
+    CHECK(count_above(sim.state().rho, 0.f) == 0);
+    return sim.state().px[0];
+}
+
+double texture(const image::Plane& px)
+{
+    const double mean = sum(px) / (double(px.width()) * px.height());
+    double var = 0;
+    for (int y = 0; y < px.height(); ++y)
+        for (int x = 0; x < px.width(); ++x)
+            var += (px.at(x, y) - mean) * (px.at(x, y) - mean);
+    return std::sqrt(var / (double(px.width()) * px.height())) / mean;
+}
+
+}  // namespace
+
+TEST_CASE("pigment settles faster on fibres: a dried wash shows the paper, keeps its pigment, and blank stays MoXi's")
+{
+    // fibre_settling(): 1 on fibres, 1 - fibreFixture in the voids, over its mean on the
+    // paper, so eta stays the paper's mean rate.
+    for (float mean : {0.3f, 0.43f, 1.f}) {
+        CHECK(sim::fibre_settling(0.3f, 1.f, mean) > sim::fibre_settling(0.3f, 0.f, mean));
+        CHECK(sim::fibre_settling(0.3f, mean, mean) == doctest::Approx(1.f));
+    }
+    CHECK(sim::fibre_settling(0.3f, 1.f, 1.f) == 1.f);  // blank paper: exactly MoXi's rate
+    sim::InkParams p = default_params();
+    REQUIRE(p.fibre_fixture > 0.f);
+    sim::InkParams none = p;
+    none.fibre_fixture = 0.f;
+    double deposited = 0;
+    const double with = texture(dried_wash(p, false, deposited));
+    const image::Plane dried = dried_wash(p, false, deposited);
+    const double without = texture(dried_wash(none, false, deposited));
+    MESSAGE("wash texture std / mean: " << with << " with fibreFixture " << p.fibre_fixture << ", " << without
+                                        << " without");
+    CHECK(with > 2 * without);
+    CHECK(with > 0.02);
+    CHECK(sum(dried) == doctest::Approx(deposited).epsilon(1e-4));  // no pigment made or lost
+    // On blank paper (G = 1 everywhere) the rate is MoXi's: the same bits either way.
+    const image::Plane blank = dried_wash(p, true, deposited), blank_none = dried_wash(none, true, deposited);
+    bool same = true;
+    for (int y = 0; y < blank.height(); ++y)
+        for (int x = 0; x < blank.width(); ++x)
+            same &= blank.at(x, y) == blank_none.at(x, y);
+    CHECK(same);
 }
 
 TEST_CASE("boundary_trimming_leaves_bare_paper_where_only_a_trace_of_water_reached")
