@@ -1,4 +1,4 @@
-# inkplay-bench: issue #4's benchmark, built by default, run by hand (README).
+# inkplay-bench: the project's benchmark (docs/performance.md), built by default, run by hand (README).
 add_executable(inkplay-bench main.cpp cases.cpp measure.cpp lattice_cases.cpp stream_triad.cpp anchor_lbm.cpp)
 target_link_libraries(inkplay-bench PRIVATE inkplay_app)
 set_target_properties(inkplay-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

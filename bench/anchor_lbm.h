@@ -1,5 +1,5 @@
 #pragma once
-// The anchor of issue #12: an LBM of this model's own, written apart from src/sim/, that
+// The speed anchor: an LBM of this model's own, written apart from src/sim/, that
 // shows what the machine gives for the model's lattice part, one fused sweep per band
 // of rows. The `lbm` case is measured against it (docs/performance.md).
 //

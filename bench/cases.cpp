@@ -9,12 +9,13 @@
 #include "io/frame_writer.h"
 #include "io/half_pixels.h"
 #include "motion/vectors.h"
-#include "sim/carry.h"
-#include "sim/palette_fit.h"
-#include "sim/paper.h"
-#include "sim/paper_blend.h"
+#include "sim/follow/carry.h"
+#include "sim/pigment/palette_fit.h"
+#include "sim/paper/paper.h"
+#include "sim/paper/paper_blend.h"
 #include "sim/simulation.h"
-#include "sim/traffic.h"
+#include "sim/site_params.h"
+#include "sim/step/traffic.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -166,7 +167,7 @@ std::vector<Result> write_cases(int w, int h, int threads, bool quick)
     return results;
 }
 
-/// The generated paper of each preset at w x h (sim/paper.h), once per shot: its time
+/// The generated paper of each preset at w x h (sim/paper/paper.h), once per shot: its time
 /// as MLUPS of the canvas, and in fully wet steps of the same canvas measured here.
 std::vector<Result> paper_cases(int w, int h, int threads, bool quick)
 {
@@ -290,7 +291,7 @@ class WarpsInCache {
 
 /// Temporal follow's transport between two frames of an HD shot: the carry computed from
 /// both frames' vectors (motion/vectors.h), the state and the paper carried
-/// (sim/carry.h), in fully wet steps measured here; for a fully wet state (the worst
+/// (sim/follow/carry.h), in fully wet steps measured here; for a fully wet state (the worst
 /// case) and one wet over a tenth of the frame (stroke10's ellipse: the rows its water
 /// does not reach carry only the ink, the fixture and the paper); and two bounds, a
 /// plain copy of the planes a carry writes and their warps in the cache.
@@ -474,7 +475,7 @@ std::vector<Result> direction_cases(int w, int h, int threads, bool quick)
     three.note = OIIO::Strutil::fmt::format("  (three maps: lambda, epsilonS, epsilonB: {:+.1f} % of the step, "
                                             "+{} B/site)",
                                             100.0 * (mapped / plain - 1.0), 3 * sizeof(float));
-    // A paper per object (sim/paper_blend.h): once per frame, the shot's own paper and
+    // A paper per object (sim/paper/paper_blend.h): once per frame, the shot's own paper and
     // one object's blended by a coverage (accumulate; follow samples both first).
     sim::State& st = sim.mutable_state();
     st.own_paper = sim::PaperTextures{st.grain, st.alum, st.pinning, st.relief};

@@ -10,7 +10,7 @@ struct Result {
     std::string name;  ///< full, stroke10, lbm, anchor, paper, follow, pigments, direction, write, e2e, e2e_nowrite
     int width = 0, height = 0, threads = 0;
     double mlups = 0;           ///< million site updates per second (median)
-    double bytes_per_site = 0;  ///< per step, from sim/traffic.h
+    double bytes_per_site = 0;  ///< per step, from sim/step/traffic.h
     double gbps = 0;            ///< mlups * bytes_per_site
     double stream_gbps = 0;     ///< the in-process triad, real traffic
     std::string note;

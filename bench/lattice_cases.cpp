@@ -3,8 +3,8 @@
 #include "anchor_lbm.h"
 #include "measure.h"
 
-#include "sim/fast/kernels.h"
-#include "sim/traffic.h"
+#include "sim/step/fast/kernels.h"
+#include "sim/step/traffic.h"
 
 #include <OpenImageIO/strutil.h>
 
@@ -100,7 +100,7 @@ Stepper lbm_stepper(int w, int h)
     for (const auto& phase : sim::step_traffic({}, false))
         if (g_reference && (phase.phase == "collide" || phase.phase == "stream" || phase.phase == "macroscopic"))
             bytes += phase.total();
-    if (!g_reference) {  // sim/traffic.cpp's accounting of the fast sweep, without blocking, bands of 16 rows
+    if (!g_reference) {  // sim/step/traffic.cpp's accounting of the fast sweep, without blocking, bands of 16 rows
         const double f = 4, q = sim::d2q9::q, mask = 1, band = 16;
         bytes += f + f + mask + q * f  // the sweep reads rho (collision), kappa, pinned, f
                  + q * f               // f in place

@@ -1,6 +1,6 @@
 /// inkplay-bench: speed of the ink step against this machine's memory bandwidth.
 /// Prints, per case: grid, threads, MLUPS of the whole step, bytes/site/step from the
-/// layout's own accounting (sim/traffic.h), achieved GB/s, and its ratio to a STREAM
+/// layout's own accounting (sim/step/traffic.h), achieved GB/s, and its ratio to a STREAM
 /// triad measured first in the same process. Medians over repetitions.
 ///
 ///   inkplay-bench            a table

@@ -2,7 +2,7 @@
 
 #include "app/ink_params.h"
 #include "config/param_set.h"
-#include "sim/paper.h"
+#include "sim/paper/paper.h"
 
 #include <OpenImageIO/strutil.h>
 

@@ -15,12 +15,19 @@ endif()
 
 # sim/: the ink model. Standard library, TBB and image/ only.
 add_library(inkplay_sim STATIC
-  sim/state.cpp sim/stamp.cpp sim/paper.cpp sim/simulation.cpp sim/render.cpp
-  sim/deposit.cpp sim/seep.cpp sim/blocking.cpp sim/collide.cpp sim/stream.cpp
-  sim/macroscopic.cpp sim/transport.cpp sim/fixture.cpp sim/traffic.cpp
-  sim/carry.cpp sim/carried_paper.cpp sim/plane_sums.cpp sim/paper_blend.cpp sim/warp.cpp sim/site_params.cpp
-  sim/pigments.cpp sim/palette_fit.cpp sim/pigment_exchange.cpp
-  sim/fast/blocking.cpp sim/fast/collide.cpp sim/fast/deposit.cpp sim/fast/seep.cpp sim/fast/stream.cpp sim/fast/macroscopic.cpp)
+  # the model's face: the state, a frame's stamp, the simulation, the render
+  sim/state.cpp sim/stamp.cpp sim/simulation.cpp sim/render.cpp sim/site_params.cpp sim/plane_sums.cpp
+  # step/: the phases of a step, plain (the reference) and fast/ (the same bits)
+  sim/step/deposit.cpp sim/step/seep.cpp sim/step/blocking.cpp sim/step/collide.cpp sim/step/stream.cpp
+  sim/step/macroscopic.cpp sim/step/transport.cpp sim/step/fixture.cpp sim/step/traffic.cpp
+  sim/step/fast/blocking.cpp sim/step/fast/collide.cpp sim/step/fast/deposit.cpp sim/step/fast/seep.cpp
+  sim/step/fast/stream.cpp sim/step/fast/macroscopic.cpp
+  # paper/: the generated paper, and papers blended over it inside objects
+  sim/paper/paper.cpp sim/paper/paper_blend.cpp
+  # pigment/: a palette's pigments, Kubelka-Munk, the colour fit, their exchange with the paper
+  sim/pigment/pigments.cpp sim/pigment/palette_fit.cpp sim/pigment/pigment_exchange.cpp
+  # follow/: moving shots: the carry, the carried paper, the warp
+  sim/follow/carry.cpp sim/follow/carried_paper.cpp sim/follow/warp.cpp)
 # The kernels are written as selects. Two flags that change no value let the compiler
 # turn them into blends and vectorise: -fno-trapping-math (we never trap on FP
 # exceptions) and -fno-math-errno (sqrt is IEEE-exact either way; only errno differs).

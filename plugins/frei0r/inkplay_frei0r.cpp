@@ -45,7 +45,7 @@ struct Exposed {
     double hi = 0, lo = 0;
 };
 
-// The main physical parameters (issue #6).
+// The main physical parameters, the ones a host's user reaches for.
 const Exposed kExposed[] = {
     {"omega", 1.95, 0.05},  // the table's (0, 2) is open: stable LBGK lies strictly inside
     {"speedScale"},

@@ -1,7 +1,7 @@
 #pragma once
 /// \file frame_read_ahead.h
 /// The next input frame read (and colour-converted) on its own thread while the
-/// current one simulates (issue #4: I/O that never stalls the step).
+/// current one simulates (the rule: I/O never stalls the step).
 
 #include "app/frame_source.h"
 

@@ -3,6 +3,8 @@
 #include "app/ink_params.h"
 #include "common/error.h"
 #include "motion/vectors.h"
+#include "sim/pigment/palette_fit.h"
+#include "sim/pigment/pigments.h"
 
 #include <OpenImageIO/strutil.h>
 

@@ -10,7 +10,7 @@
 #include "io/frame_reader.h"
 #include "io/sequence.h"
 #include "motion/convention.h"
-#include "sim/stamp.h"
+#include "sim/frame_pixels.h"
 
 #include <map>
 #include <mutex>

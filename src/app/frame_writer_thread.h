@@ -1,7 +1,7 @@
 #pragma once
 /// \file frame_writer_thread.h
 /// Writes captured frames on a thread of its own, in order, while the simulation
-/// goes on (issue #4: I/O that never stalls the step). At most one frame waits.
+/// goes on (the rule: I/O never stalls the step). At most one frame waits.
 
 #include "app/frame_sink.h"
 

@@ -1,7 +1,7 @@
 #include "app/ink_params.h"
 
 #include "common/error.h"
-#include "sim/palette_fit.h"
+#include "sim/pigment/palette_fit.h"
 
 #include <OpenImageIO/strutil.h>
 

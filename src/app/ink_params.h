@@ -3,8 +3,8 @@
 /// The bridge from resolved config values to what sim/ takes.
 
 #include "config/param_set.h"
-#include "sim/paper.h"
-#include "sim/pigments.h"
+#include "sim/paper/paper.h"
+#include "sim/pigment/pigments.h"
 #include "sim/params.h"
 #include "sim/stamp.h"
 

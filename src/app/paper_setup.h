@@ -5,7 +5,7 @@
 /// for the next run.
 
 #include "config/param_set.h"
-#include "sim/paper.h"
+#include "sim/paper/paper.h"
 
 #include <string>
 #include <vector>

@@ -7,10 +7,11 @@
 
 #include "config/param_set.h"
 #include "io/checkpoint.h"
-#include "sim/carry.h"
+#include "sim/follow/carry.h"
 #include "sim/render.h"
 #include "sim/simulation.h"
 #include "sim/stamp.h"
+#include "sim/frame_pixels.h"
 
 #include <optional>
 #include <string>

@@ -12,7 +12,7 @@
 #include "art/cryptomatte.h"
 #include "config/param_set.h"
 #include "image/plane.h"
-#include "sim/stamp.h"
+#include "sim/frame_pixels.h"
 
 #include <map>
 #include <string>

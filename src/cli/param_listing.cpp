@@ -2,7 +2,7 @@
 
 #include "art/direction.h"
 #include "config/presets.h"
-#include "sim/pigments.h"
+#include "sim/pigment/pigments.h"
 
 #include <OpenImageIO/strutil.h>
 

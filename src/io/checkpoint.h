@@ -1,6 +1,6 @@
 #pragma once
 /// \file checkpoint.h
-/// The complete simulation state in one file (issue #5): every plane of every layer
+/// The complete simulation state in one file (a run resumes from it with the same bits): every plane of every layer
 /// as a float channel of a zip-compressed (lossless) EXR, with the position in the
 /// shot, the parameters and a hash of the state, checked on load.
 

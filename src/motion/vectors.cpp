@@ -1,7 +1,7 @@
 #include "motion/vectors.h"
 
 #include "image/vector_clones.h"
-#include "sim/warp.h"
+#include "sim/follow/warp.h"
 
 #include <cmath>
 #include <memory>

@@ -6,7 +6,7 @@
 /// part of the motion), and into a velocity.
 
 #include "motion/convention.h"
-#include "sim/carry.h"
+#include "sim/follow/carry.h"
 
 #include <optional>
 #include <vector>

@@ -1,6 +1,6 @@
 #include "sim/plane_sums.h"
 
-#include "sim/stream_link.h"
+#include "sim/step/stream_link.h"
 
 #include <vector>
 

@@ -2,8 +2,8 @@
 
 #include "common/error.h"
 #include "sim/exp_log.h"
-#include "sim/kubelka_munk.h"
-#include "sim/palette_fit.h"
+#include "sim/pigment/kubelka_munk.h"
+#include "sim/pigment/palette_fit.h"
 #include "sim/math.h"
 #include "sim/site_params.h"
 

@@ -1,10 +1,10 @@
 #include "sim/simulation.h"
 
 #include "common/error.h"
-#include "sim/fast/kernels.h"
+#include "sim/step/fast/kernels.h"
 #include "sim/plane_sums.h"
 #include "sim/site_params.h"
-#include "sim/transport.h"
+#include "sim/step/transport.h"
 
 #include <cstdio>
 #include <string>

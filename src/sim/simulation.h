@@ -9,9 +9,9 @@
 /// cost of a step follows the wet area. Results do not depend on the tiling, on
 /// skipping, or on the threads (tested).
 
-#include "sim/paper.h"
+#include "sim/paper/paper.h"
 #include "sim/params.h"
-#include "sim/phases.h"
+#include "sim/step/phases.h"
 #include "sim/stamp.h"
 #include "sim/state.h"
 

@@ -1,7 +1,9 @@
 #include "sim/stamp.h"
 
 #include "common/error.h"
+#include "sim/frame_pixels.h"
 #include "sim/math.h"
+#include "sim/pigment/palette_fit.h"
 #include "sim/planes.h"
 
 #include <algorithm>

@@ -4,8 +4,8 @@
 /// (docs/model.md "State per lattice site"). One site is one output pixel.
 
 #include "sim/channels.h"
-#include "sim/lattice.h"
-#include "sim/paper.h"
+#include "sim/step/lattice.h"
+#include "sim/paper/paper.h"
 #include "sim/planes.h"
 
 #include <array>

@@ -1,4 +1,4 @@
-"""The memory the run says it needs, against the peak it really reaches (issue #2's
+"""The memory the run says it needs, against the peak it really reaches (the
 estimate at start, from the real layout). Not run under ASan: its shadow memory
 is not the program's."""
 import re

@@ -1,4 +1,4 @@
-"""Pigments (docs/pigments.md, issue #8): a palette's colours rendered by Kubelka-Munk,
+"""Pigments (docs/pigments.md): a palette's colours rendered by Kubelka-Munk,
 and the effects of each pigment's granularity and staining, on the real binary."""
 import numpy as np
 import pytest

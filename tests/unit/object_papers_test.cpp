@@ -4,7 +4,7 @@
 #include "art/direction.h"
 #include "config/param_set.h"
 #include "config/presets.h"
-#include "sim/paper_blend.h"
+#include "sim/paper/paper_blend.h"
 #include "sim/state.h"
 
 #include <doctest/doctest.h>

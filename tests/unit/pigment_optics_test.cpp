@@ -2,9 +2,9 @@
 // two-flux equations they solve, the stacking formula, the non-negative least squares,
 // the palette fit and its table.
 
-#include "sim/kubelka_munk.h"
-#include "sim/palette_fit.h"
-#include "sim/pigments.h"
+#include "sim/pigment/kubelka_munk.h"
+#include "sim/pigment/palette_fit.h"
+#include "sim/pigment/pigments.h"
 #include "sim/render.h"
 
 #include <doctest/doctest.h>

@@ -1,7 +1,7 @@
-// A moving shot's paper (sim/carried_paper.h): the textures sampled at each site's
+// A moving shot's paper (sim/follow/carried_paper.h): the textures sampled at each site's
 // carried coordinates.
 
-#include "sim/carried_paper.h"
+#include "sim/follow/carried_paper.h"
 
 #include <doctest/doctest.h>
 

@@ -2,10 +2,10 @@
 // along a motion field, and temporal follow's deposit.
 
 #include "common/error.h"
-#include "sim/carry.h"
-#include "sim/palette_fit.h"
-#include "sim/pigments.h"
-#include "sim/warp.h"
+#include "sim/follow/carry.h"
+#include "sim/pigment/palette_fit.h"
+#include "sim/pigment/pigments.h"
+#include "sim/follow/warp.h"
 #include "sim_helpers.h"
 
 #include <doctest/doctest.h>

@@ -1,8 +1,9 @@
-// The fast kernels (src/sim/fast/) against the plain phases they replace: every
+// The fast kernels (src/sim/step/fast/) against the plain phases they replace: every
 // plane of the state, bit for bit, over scenes that reach every branch.
 
 #include "sim_helpers.h"
-#include "sim/palette_fit.h"
+#include "sim/pigment/palette_fit.h"
+#include "sim/site_params.h"
 
 #include <doctest/doctest.h>
 

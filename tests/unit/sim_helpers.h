@@ -4,7 +4,7 @@
 
 #include "app/ink_params.h"
 #include "config/param_set.h"
-#include "sim/paper.h"
+#include "sim/paper/paper.h"
 #include "sim/simulation.h"
 
 #include <cmath>

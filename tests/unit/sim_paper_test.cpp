@@ -1,8 +1,8 @@
-// The generated paper (sim/paper.h): a pure function of the seed, the recipe and the
+// The generated paper (sim/paper/paper.h): a pure function of the seed, the recipe and the
 // size; seamless; the same paper at twice the resolution and twice the density; and
 // each part of the recipe doing what it says.
 
-#include "sim/paper.h"
+#include "sim/paper/paper.h"
 #include "app/ink_params.h"
 #include "config/param_set.h"
 #include "image/pixels.h"

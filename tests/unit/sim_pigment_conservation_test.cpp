@@ -4,7 +4,8 @@
 // deposits; on a closed canvas nothing leaves. Fast and plain paths, 1 and 2 threads,
 // several tilings, the default ink and palettes of 1, 3 and 6 pigments.
 
-#include "sim/pigments.h"
+#include "sim/pigment/palette_fit.h"
+#include "sim/pigment/pigments.h"
 #include "sim_helpers.h"
 
 #include <doctest/doctest.h>

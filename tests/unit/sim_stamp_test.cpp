@@ -2,6 +2,7 @@
 // by site, for every alpha rule and the optional water and glue layers.
 
 #include "sim/stamp.h"
+#include "sim/frame_pixels.h"
 
 #include <doctest/doctest.h>
 
