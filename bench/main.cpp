@@ -13,7 +13,7 @@
 ///                                   (the traffic counted for them), to see what
 ///                                   the tile rows' extra passes cost
 
-#include "app/cpu_affinity.h"
+#include "run/cpu_affinity.h"
 #include "cases.h"
 #include "image/plane.h"
 #include "stream_triad.h"

@@ -1,4 +1,4 @@
-# Host plugins over the same libraries as the CLI (README "Host plugins").
+# Host plugins over the same libraries as the CLI (docs/plugins.md).
 
 # Each plugin is built when its host's development package is installed
 # (scripts/install-deps.sh --test installs them; running the CLI needs neither).

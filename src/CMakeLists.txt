@@ -1,4 +1,4 @@
-# One library per layer; arrows point downwards only (README "Architecture").
+# One library per layer; arrows point downwards only (docs/architecture.md).
 
 add_library(inkplay_common STATIC common/error.cpp)
 target_include_directories(inkplay_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -55,16 +55,24 @@ target_link_libraries(inkplay_motion PUBLIC inkplay_config inkplay_sim)
 add_library(inkplay_art STATIC art/cryptomatte.cpp art/direction.cpp)
 target_link_libraries(inkplay_art PUBLIC inkplay_config inkplay_sim OpenImageIO::OpenImageIO_Util)
 
-# app/: the frame loop.
+# app/: what every host shares (the CLI, Python, frei0r): a shot (parameters -> paper ->
+# simulation -> stamps -> render, checkpoints), the ink parameters, frames read and
+# rendered.
 add_library(inkplay_app STATIC
-  app/ink_params.cpp app/shot.cpp app/reporter.cpp app/frame_source.cpp app/frame_read_ahead.cpp app/frame_sink.cpp
-  app/paper_setup.cpp app/shot_checkpoint.cpp app/frame_writer_thread.cpp app/interrupt.cpp app/keyboard.cpp app/thumbnail.cpp app/memory_estimate.cpp app/frame_loop.cpp
-  app/cpu_affinity.cpp)
+  app/ink_params.cpp app/shot.cpp app/shot_checkpoint.cpp app/paper_setup.cpp app/frame_source.cpp app/frame_sink.cpp)
 target_link_libraries(inkplay_app PUBLIC inkplay_config inkplay_color inkplay_io inkplay_motion inkplay_art)
 target_compile_definitions(inkplay_app PUBLIC INKPLAY_VERSION="${PROJECT_VERSION}")
 
+# run/: what only the command line's run uses (namespace app, its other half): the frame
+# loop, read-ahead, the writer thread, the reporter, the keyboard and thumbnails, the
+# memory estimate, signals, the CPU affinity.
+add_library(inkplay_run STATIC
+  run/frame_loop.cpp run/frame_read_ahead.cpp run/frame_writer_thread.cpp run/reporter.cpp run/interrupt.cpp
+  run/keyboard.cpp run/thumbnail.cpp run/memory_estimate.cpp run/cpu_affinity.cpp)
+target_link_libraries(inkplay_run PUBLIC inkplay_app)
+
 # cli/: the inkplay executable, at the top of the build tree beside ocio/.
 add_executable(inkplay cli/main.cpp cli/options.cpp cli/param_listing.cpp)
-target_link_libraries(inkplay PRIVATE inkplay_app)
+target_link_libraries(inkplay PRIVATE inkplay_run)
 set_target_properties(inkplay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 configure_file(${PROJECT_SOURCE_DIR}/ocio/config.ocio ${PROJECT_BINARY_DIR}/ocio/config.ocio COPYONLY)

@@ -19,7 +19,7 @@ add_executable(inkplay-unit
   unit/half_pixels_test.cpp unit/cpu_affinity_test.cpp unit/motion_vectors_test.cpp unit/art_direction_test.cpp
   unit/object_papers_test.cpp unit/checkpoint_layout_test.cpp)
 foreach(unit inkplay-sim-unit inkplay-unit)
-  target_link_libraries(${unit} PRIVATE inkplay_app doctest::doctest)
+  target_link_libraries(${unit} PRIVATE inkplay_run doctest::doctest)
   target_compile_definitions(${unit} PRIVATE INKPLAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   doctest_discover_tests(${unit})
 endforeach()

@@ -1,4 +1,4 @@
-// The `inkplay` Python module: the ink model for pipeline scripts (README "Python").
+// The `inkplay` Python module: the ink model for pipeline scripts (docs/plugins.md).
 // A thin layer over app::Shot (the simulation, its paper, its stamps and checkpoints) and the
 // CLI's own FrameSource / FrameSink (files in and out, colour-managed), so a shot
 // driven from Python gives the CLI's frames bit for bit.

@@ -17,7 +17,7 @@ namespace {
 sim::State probe_state(const config::ParamSet& params)
 {
     sim::State probe(1, 1, app::channels(params));
-    if (params.text("temporal") == "follow")
+    if (follows(params))
         probe.carry_along();
     if (app::palette(params))
         probe.layer_washes();  // (as Simulation makes it)

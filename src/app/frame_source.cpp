@@ -68,7 +68,7 @@ FrameSource::FrameSource(const config::ParamSet& params, const color::ColorPipel
             v.sequence = io::parse_input(c->sequence);
         return v;
     };
-    if (params.text("temporal") == "follow")
+    if (follows(params))
         m_motion = vectors("motion");
     m_velocity = vectors("velocity");
     for (const art::ChannelRef& c : m_direction.channels())

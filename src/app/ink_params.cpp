@@ -152,12 +152,18 @@ sim::StampRules stamp_rules(const config::ParamSet& ps)
     return rules;
 }
 
+Temporal temporal(const config::ParamSet& ps)
+{
+    // (the table allows only these two: config/param_table.cpp)
+    return ps.text("temporal") == "follow" ? Temporal::follow : Temporal::accumulate;
+}
+
 sim::Channels channels(const config::ParamSet& ps)
 {
     sim::Channels ch;
     if (const auto p = palette(ps)) {
         ch.pigments = int(p->pigments.size());
-        ch.alpha_pigment = ps.text("temporal") == "follow";  // (only follow's refresh reads it: channels.h)
+        ch.alpha_pigment = follows(ps);  // (only follow's refresh reads it: channels.h)
     }
     return ch;
 }

@@ -10,6 +10,14 @@
 
 namespace inkplay::app {
 
+/// temporal: how the frames of a shot relate (the parameter decoded here only).
+enum class Temporal {
+    accumulate,  ///< the thesis' sheet: every frame lands on the same paper
+    follow,      ///< a moving shot: the paper and its ink go where the content went
+};
+Temporal temporal(const config::ParamSet& params);
+inline bool follows(const config::ParamSet& params) { return temporal(params) == Temporal::follow; }
+
 sim::InkParams ink_params(const config::ParamSet& params);
 /// The palette `pigments` names (docs/pigments.md); null when it
 /// names none. Throws Error(config) naming the parameter's origin for an unknown name.

@@ -37,7 +37,7 @@ std::vector<sim::PaperTextures> object_papers(const config::ParamSet& params, in
 }  // namespace
 
 Shot::Shot(config::ParamSet params, int width, int height, const Setup& setup)
-    : m_params(std::move(params)), m_rules(stamp_rules(m_params)), m_follow(m_params.text("temporal") == "follow"),
+    : m_params(std::move(params)), m_rules(stamp_rules(m_params)), m_follow(app::follows(m_params)),
       m_carry_rules(carry_rules(m_params)), m_refresh_rate(float(m_params.real("refreshRate"))),
       m_input_id(setup.input_id), m_simulation(width, height, ink_params(m_params), channels(m_params))
 {
@@ -76,7 +76,7 @@ sim::State checked(io::LoadedCheckpoint& checkpoint, const config::ParamSet& par
 
 Shot::Shot(config::ParamSet params, io::LoadedCheckpoint checkpoint, const std::string& input_id, int width,
            int height)
-    : m_params(std::move(params)), m_rules(stamp_rules(m_params)), m_follow(m_params.text("temporal") == "follow"),
+    : m_params(std::move(params)), m_rules(stamp_rules(m_params)), m_follow(app::follows(m_params)),
       m_carry_rules(carry_rules(m_params)), m_refresh_rate(float(m_params.real("refreshRate"))),
       m_input_id(input_id.empty() ? checkpoint.info.input : input_id),
       m_position{checkpoint.info.next_frame, checkpoint.info.steps_done, checkpoint.info.last_written},

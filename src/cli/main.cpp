@@ -1,9 +1,9 @@
 /// inkplay: the command-line tool. Parses arguments, builds the Job, runs it, and is
 /// the one place where an Error becomes a message and an exit code.
 
-#include "app/cpu_affinity.h"
-#include "app/frame_loop.h"
-#include "app/interrupt.h"
+#include "run/cpu_affinity.h"
+#include "run/frame_loop.h"
+#include "run/interrupt.h"
 #include "cli/options.h"
 #include "cli/param_listing.h"
 #include "common/error.h"

@@ -1,6 +1,6 @@
 // The terminal thumbnail of thesis 4.2.3's number keys.
 
-#include "app/thumbnail.h"
+#include "run/thumbnail.h"
 
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-#include "app/memory_estimate.h"
+#include "run/memory_estimate.h"
 
 #include <OpenImageIO/strutil.h>
 

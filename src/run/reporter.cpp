@@ -1,4 +1,4 @@
-#include "app/reporter.h"
+#include "run/reporter.h"
 
 #include <OpenImageIO/sysutil.h>
 

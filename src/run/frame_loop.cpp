@@ -1,16 +1,16 @@
-#include "app/frame_loop.h"
+#include "run/frame_loop.h"
 
-#include "app/frame_read_ahead.h"
+#include "run/frame_read_ahead.h"
 #include "app/frame_sink.h"
 #include "app/frame_source.h"
-#include "app/frame_writer_thread.h"
+#include "run/frame_writer_thread.h"
 #include "app/ink_params.h"
-#include "app/interrupt.h"
-#include "app/keyboard.h"
-#include "app/memory_estimate.h"
+#include "run/interrupt.h"
+#include "run/keyboard.h"
+#include "run/memory_estimate.h"
 #include "app/shot.h"
 #include "app/shot_checkpoint.h"
-#include "app/thumbnail.h"
+#include "run/thumbnail.h"
 #include "color/color_pipeline.h"
 #include "common/error.h"
 #include "io/output_lock.h"
@@ -72,7 +72,7 @@ ShotPlan plan_shot(const Job& job)
         request.sim_step_exit = request.steps_per_frame;
     }
     plan.schedule = io::make_schedule(request);
-    if (params.text("temporal") == "follow")
+    if (follows(params))
         for (size_t i = 1; i < plan.schedule.size(); ++i)
             if (plan.schedule[i].number != plan.schedule[i - 1].number + 1)
                 throw Error(ErrorKind::usage,
@@ -121,7 +121,7 @@ void report_start(const Job& job, const ShotPlan& plan, const FrameSource& sourc
                   const color::ColorPipeline& colour, int width, int height, Reporter& reporter)
 {
     const config::ParamSet& params = job.params;
-    const bool follow = params.text("temporal") == "follow";
+    const bool follow = follows(params);
     const size_t bytes_per_site = sim::Simulation::bytes_per_site(ink_params(params), channels(params)) +
                                   (follow ? sim::carry_bytes_per_site() : 0) + art::direction_of(params).bytes_per_site();
     const MemoryEstimate memory = estimate_memory(width, height, bytes_per_site, sink.channel_count());

@@ -1,4 +1,4 @@
-#include "app/frame_writer_thread.h"
+#include "run/frame_writer_thread.h"
 
 #include "common/numbers.h"
 

@@ -1,4 +1,4 @@
-#include "app/frame_read_ahead.h"
+#include "run/frame_read_ahead.h"
 
 namespace inkplay::app {
 

@@ -1,4 +1,4 @@
-#include "app/cpu_affinity.h"
+#include "run/cpu_affinity.h"
 
 #include "common/numbers.h"
 

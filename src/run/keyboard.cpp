@@ -1,6 +1,6 @@
-#include "app/keyboard.h"
+#include "run/keyboard.h"
 
-#include "app/interrupt.h"
+#include "run/interrupt.h"
 
 #include <atomic>
 #include <cerrno>

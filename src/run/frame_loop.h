@@ -2,8 +2,8 @@
 /// \file frame_loop.h
 /// The frame loop: sequence -> stamp -> simulate -> render -> write.
 
-#include "app/job.h"
-#include "app/reporter.h"
+#include "run/job.h"
+#include "run/reporter.h"
 
 namespace inkplay::app {
 

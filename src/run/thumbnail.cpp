@@ -1,4 +1,4 @@
-#include "app/thumbnail.h"
+#include "run/thumbnail.h"
 
 #include <OpenImageIO/strutil.h>
 
