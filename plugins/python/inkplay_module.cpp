@@ -246,7 +246,7 @@ public:
             pixels.velocity = velocity_from_array(*velocity, width(), height());
         if (maps)
             art::give({maps_from_arrays(*maps, width(), height()), {}}, pixels);
-        deposited(pixels);
+        deposited(std::move(pixels));
     }
 
     void deposit_file(const std::string& path)
@@ -312,9 +312,13 @@ public:
     }
 
 private:
-    /// Deposits a frame: the shot's next frame, none of its steps run yet.
-    void deposited(const sim::FramePixels& pixels)
+    /// Deposits a frame: the shot's next frame, none of its steps run yet; in temporal
+    /// follow carried first by its motion vectors (the CLI's carry: app::Shot::carry_to).
+    void deposited(sim::FramePixels pixels)
     {
+        if (auto note = m_session->carry_to(m_session->position().next_frame, pixels))
+            if (PyErr_WarnEx(PyExc_UserWarning, note->c_str(), 1) < 0)
+                throw py::error_already_set();  // (warnings turned into errors)
         m_session->deposit(pixels);
         m_session->set_position({m_session->position().next_frame + 1, 0, m_session->position().last_written});
     }

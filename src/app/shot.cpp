@@ -6,6 +6,7 @@
 #include "art/direction.h"
 #include "common/error.h"
 #include "image/pixels.h"
+#include "motion/vectors.h"
 
 #include <OpenImageIO/strutil.h>
 
@@ -38,8 +39,9 @@ std::vector<sim::PaperTextures> object_papers(const config::ParamSet& params, in
 
 Shot::Shot(config::ParamSet params, int width, int height, const Setup& setup)
     : m_params(std::move(params)), m_rules(stamp_rules(m_params)), m_follow(app::follows(m_params)),
-      m_carry_rules(carry_rules(m_params)), m_refresh_rate(float(m_params.real("refreshRate"))),
-      m_input_id(setup.input_id), m_simulation(width, height, ink_params(m_params), channels(m_params))
+      m_carry_rules(carry_rules(m_params)),
+      m_disocclusion_tolerance(float(m_params.real("disocclusionTolerance"))),
+      m_refresh_rate(float(m_params.real("refreshRate"))), m_input_id(setup.input_id), m_simulation(width, height, ink_params(m_params), channels(m_params))
 {
     Paper paper = setup_paper(m_params, width, height, setup.paper_dir, setup.save_textures, setup.strict);
     m_warnings = std::move(paper.warnings);
@@ -77,8 +79,9 @@ sim::State checked(io::LoadedCheckpoint& checkpoint, const config::ParamSet& par
 Shot::Shot(config::ParamSet params, io::LoadedCheckpoint checkpoint, const std::string& input_id, int width,
            int height)
     : m_params(std::move(params)), m_rules(stamp_rules(m_params)), m_follow(app::follows(m_params)),
-      m_carry_rules(carry_rules(m_params)), m_refresh_rate(float(m_params.real("refreshRate"))),
-      m_input_id(input_id.empty() ? checkpoint.info.input : input_id),
+      m_carry_rules(carry_rules(m_params)),
+      m_disocclusion_tolerance(float(m_params.real("disocclusionTolerance"))), m_resumed(true),
+      m_refresh_rate(float(m_params.real("refreshRate"))), m_input_id(input_id.empty() ? checkpoint.info.input : input_id),
       m_position{checkpoint.info.next_frame, checkpoint.info.steps_done, checkpoint.info.last_written},
       m_simulation(checked(checkpoint, m_params, input_id, width, height), ink_params(m_params)),
       m_object_papers(object_papers(m_params, this->width(), this->height()))
@@ -103,10 +106,31 @@ void Shot::deposit(const sim::FramePixels& pixels)
     m_simulation.deposit(stamp);
 }
 
-void Shot::carry(sim::Carry&& carry)
+std::optional<std::string> Shot::carry_to(int number, sim::FramePixels& pixels)
 {
-    if (m_follow)
-        sim::carry_state(m_simulation.mutable_state(), std::move(carry), m_carry_rules);
+    if (!m_follow || !pixels.motion)
+        return std::nullopt;
+    std::optional<std::string> note;
+    if (m_vectors_number || m_resumed) {  // (a new shot's first frame has nothing to carry)
+        const bool consecutive = m_vectors_number == number - 1;
+        if (!consecutive)
+            note = format("frame {}: the frame before it has no input; the paper is carried by frame {}'s vectors "
+                          "alone",
+                          number, number);
+        if (auto c = motion::carry_between(consecutive ? &*m_vectors : nullptr, *pixels.motion,
+                                           m_disocclusion_tolerance))
+            sim::carry_state(m_simulation.mutable_state(), std::move(*c), m_carry_rules);
+    }
+    m_vectors = std::move(pixels.motion);
+    pixels.motion.reset();
+    m_vectors_number = number;
+    return note;
+}
+
+void Shot::recall_vectors(int number, sim::FrameVectors vectors)
+{
+    m_vectors = std::move(vectors);
+    m_vectors_number = number;
 }
 
 void Shot::step(int steps)

@@ -56,9 +56,15 @@ public:
     /// The per-site parameters of `pixels` (art direction) for the next steps, without
     /// depositing it (a resumed shot's: FrameLoop).
     void direct(const sim::FramePixels& pixels) { m_simulation.direct(pixels.site); }
-    /// Temporal follow: carries the paper and its ink from the last frame onto the next
-    /// (before its deposit). Nothing in accumulate.
-    void carry(sim::Carry&& carry);
+    /// Temporal follow, before frame `number`'s deposit: carries the paper and its ink
+    /// from the frame before by both frames' motion vectors (`pixels.motion`, then kept
+    /// for the next frame; by this frame's alone when the frame before had none, and the
+    /// message returned says so). Nothing in accumulate, for a frame without vectors, or
+    /// on a new shot's first frame.
+    std::optional<std::string> carry_to(int number, sim::FramePixels& pixels);
+    /// A resumed shot: the vectors of frame `number`, the one before the shot's next
+    /// (read again from the input), for that next frame's carry.
+    void recall_vectors(int number, sim::FrameVectors vectors);
     bool follows() const { return m_follow; }
     /// `steps` steps (stepsPerFrame when < 0).
     void step(int steps = -1);
@@ -76,7 +82,6 @@ public:
     int height() const { return m_simulation.state().height(); }
     const config::ParamSet& params() const { return m_params; }
     const sim::Simulation& simulation() const { return m_simulation; }
-    sim::Simulation& simulation() { return m_simulation; }
     const std::string& input_id() const { return m_input_id; }
     /// What setting up the paper said (a missing grain texture ...) and did, for the
     /// host to show; "" / empty for a resumed shot, whose paper is in its state.
@@ -89,6 +94,10 @@ private:
     sim::StampRules m_rules;
     bool m_follow = false;
     sim::CarryRules m_carry_rules;
+    float m_disocclusion_tolerance = 0;
+    bool m_resumed = false;  ///< made from a checkpoint: its next frame carries from the one before
+    std::optional<sim::FrameVectors> m_vectors;  ///< temporal follow: the last frame's motion vectors...
+    std::optional<int> m_vectors_number;         ///< ...and its number
     float m_refresh_rate = 0;
     std::string m_input_id;
     std::vector<std::string> m_warnings, m_notes;

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <type_traits>
 
 namespace inkplay::io {
@@ -146,14 +147,38 @@ void write_checkpoint(const std::string& path, const sim::State& st, const Check
     sync_directory(path);
 }
 
-std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path)
+namespace {
+
+/// A checkpoint's metadata as numbers, or the checkpoint is invalid (not an exception
+/// that would skip the fallback to the previous one).
+struct Metadata {
+    const OIIO::ImageSpec& spec;
+    const std::string& path;
+    long long number(const char* key) const
+    {
+        const auto v = parse_integer<long long>(spec.get_string_attribute(key, "0"));
+        if (!v)
+            invalid(path, std::string("its ") + key + " is not a number: '" + std::string(spec.get_string_attribute(key)) + "'");
+        return *v;
+    }
+    int small_number(const char* key) const
+    {
+        const long long v = number(key);
+        if (v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
+            invalid(path, std::string("its ") + key + " is out of range");
+        return int(v);
+    }
+};
+
+/// The checkpoint opened, once it is known to be one this InkPlay can continue.
+std::unique_ptr<OIIO::ImageInput> open_checkpoint(const std::string& path)
 {
     if (!fs::exists(path))
         throw Error(ErrorKind::input_missing, path + ": no such checkpoint");
     auto in = OIIO::ImageInput::open(path);
     if (!in)
         invalid(path, OIIO::geterror());
-    const OIIO::ImageSpec spec = in->spec();
+    const OIIO::ImageSpec& spec = in->spec();
     if (spec.get_string_attribute("inkplay:kind") != "checkpoint")
         invalid(path, "not written by inkplay --checkpoint-every");
     if (spec.get_string_attribute("inkplay:transport") != kTransport)
@@ -161,49 +186,49 @@ std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path)
                     path + ": written by an InkPlay whose pigment transport did not conserve pigment (a back trace); "
                            "resuming it would finish the shot with another transport than it started with: render "
                            "the shot again from its first frame");
-    // The metadata as numbers, or the checkpoint is invalid (not an exception that
-    // would skip the fallback to the previous one).
-    auto number = [&](const char* key) {
-        const auto v = parse_integer<long long>(spec.get_string_attribute(key, "0"));
-        if (!v)
-            invalid(path, std::string("its ") + key + " is not a number: '" + std::string(spec.get_string_attribute(key)) + "'");
-        return *v;
-    };
-    auto small_number = [&](const char* key) {
-        const long long v = number(key);
-        if (v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
-            invalid(path, std::string("its ") + key + " is out of range");
-        return int(v);
-    };
+    if (spec.tile_width > 0 || spec.deep)
+        invalid(path, "not a scanline checkpoint");
+    return in;
+}
+
+/// A state laid out as the checkpoint's (the constituents, a moving shot's planes, a
+/// palette's washes, a paper of its own), its planes not read yet.
+sim::State state_layout(const Metadata& meta)
+{
+    const OIIO::ImageSpec& spec = meta.spec;
     sim::Channels channels;
     channels.pigments = spec.get_int_attribute("inkplay:pigments", 3);
     if (channels.pigments < 1 || channels.pigments > 64)
-        invalid(path, "its pigment count is out of range");
+        invalid(meta.path, "its pigment count is out of range");
     channels.alpha_pigment = spec.get_string_attribute("inkplay:alpha_pigment", "1") != "0";  // (before: always)
-    if (spec.tile_width > 0 || spec.deep)
-        invalid(path, "not a scanline checkpoint");
     sim::State st(spec.width, spec.height, channels);
     st.periodic = spec.get_string_attribute("inkplay:periodic") == "1";
     if (const std::string carried = spec.get_string_attribute("inkplay:carried"); !carried.empty()) {
         const auto world = parse_world(carried);
         if (!world)
-            invalid(path, "its inkplay:carried is not a world map: '" + carried + "'");
-        st.carry_along();  // (its planes are read below)
+            invalid(meta.path, "its inkplay:carried is not a world map: '" + carried + "'");
+        st.carry_along();
         st.carried->world = *world;
     }
     if (spec.channelindex("under.0") >= 0)  // a palette's dried washes (glazing)
-        st.layer_washes();  // (read below)
+        st.layer_washes();
     if (spec.channelindex("own.grain") >= 0) {  // papers per object on a fixed sheet (paper_blend.h)
         st.own_paper.emplace();
         for (image::Plane* p : {&st.own_paper->grain, &st.own_paper->alum, &st.own_paper->pinning,
                                 &st.own_paper->relief})
-            p->allocate(spec.width, spec.height);  // (read below)
+            p->allocate(spec.width, spec.height);
     }
-    st.step = number("inkplay:step");
+    st.step = meta.number("inkplay:step");
     if (st.step < 0)
-        invalid(path, "its step is negative");
-    // Read a band of rows at a time, never the whole state interleaved (at 4K that would
-    // be ~1 GB more than the run's estimate).
+        invalid(meta.path, "its step is negative");
+    return st;
+}
+
+/// Every plane of `st` from its channel, a band of rows at a time, never the whole state
+/// interleaved (at 4K that would be ~1 GB more than the run's estimate).
+void read_planes(OIIO::ImageInput& in, const std::string& path, sim::State& st)
+{
+    const OIIO::ImageSpec& spec = in.spec();
     std::vector<std::pair<int, std::function<void(int, const float*, int)>>> targets;
     auto target = [&](const std::string& name, auto& plane) {
         const int c = spec.channelindex(name);
@@ -221,26 +246,43 @@ std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path)
     std::vector<float> band(size_t(spec.width) * kBand * spec.nchannels);
     for (int y0 = 0; y0 < spec.height; y0 += kBand) {
         const int y1 = std::min(spec.height, y0 + kBand);
-        if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, spec.nchannels, OIIO::TypeFloat, band.data())
-            || in->has_error())
-            invalid(path, in->geterror());
+        if (!in.read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, spec.nchannels, OIIO::TypeFloat, band.data())
+            || in.has_error())
+            invalid(path, in.geterror());
         for (int y = y0; y < y1; ++y)
             for (auto& [c, put] : targets)
                 put(y, band.data() + (size_t(y - y0) * spec.width) * spec.nchannels + c, spec.nchannels);
     }
-    if (state_hash(st) != spec.get_string_attribute("inkplay:state_hash"))
-        invalid(path, "its planes do not match the hash stored in it (damaged)");
+}
+
+/// Where the shot was, its parameters and its input, from the metadata.
+CheckpointInfo checkpoint_info(const Metadata& meta, long long step)
+{
     CheckpointInfo info;
-    info.step = st.step;
-    info.next_frame = small_number("inkplay:next_frame");
-    info.steps_done = small_number("inkplay:steps_done");
-    info.params = spec.get_string_attribute("inkplay:params");
-    info.input = spec.get_string_attribute("inkplay:input");
-    if (const std::string last = spec.get_string_attribute("inkplay:last_written"); !last.empty()) {
+    info.step = step;
+    info.next_frame = meta.small_number("inkplay:next_frame");
+    info.steps_done = meta.small_number("inkplay:steps_done");
+    info.params = meta.spec.get_string_attribute("inkplay:params");
+    info.input = meta.spec.get_string_attribute("inkplay:input");
+    if (const std::string last = meta.spec.get_string_attribute("inkplay:last_written"); !last.empty()) {
         info.last_written = parse_integer<int>(last);
         if (!info.last_written)
-            invalid(path, "its inkplay:last_written is not a frame number: '" + last + "'");
+            invalid(meta.path, "its inkplay:last_written is not a frame number: '" + last + "'");
     }
+    return info;
+}
+
+}  // namespace
+
+std::pair<sim::State, CheckpointInfo> read_checkpoint(const std::string& path)
+{
+    const auto in = open_checkpoint(path);
+    const Metadata meta{in->spec(), path};
+    sim::State st = state_layout(meta);
+    read_planes(*in, path, st);
+    if (state_hash(st) != meta.spec.get_string_attribute("inkplay:state_hash"))
+        invalid(path, "its planes do not match the hash stored in it (damaged)");
+    CheckpointInfo info = checkpoint_info(meta, st.step);
     return {std::move(st), std::move(info)};
 }
 

@@ -331,8 +331,8 @@ private:
         const int number = m_shot.position().steps_done > 0 ? frame.number : frame.number - 1;
         if (!m_plan.input.numbered || !m_plan.input.present.count(number))
             return;
-        m_vectors = m_source.read_motion(m_plan.input.file_for(number), number, m_shot.width(), m_shot.height());
-        m_vectors_number = number;
+        m_shot.recall_vectors(number,
+                              m_source.read_motion(m_plan.input.file_for(number), number, m_shot.width(), m_shot.height()));
     }
 
     bool resumed() const { return m_job.resume || !m_job.resume_from.empty(); }
@@ -355,27 +355,6 @@ private:
         }
         if (file && last >= 0)
             m_shot.direct(m_source.read(*file, last, m_shot.width(), m_shot.height()));
-    }
-
-    /// Temporal follow: the paper and its ink carried from the frame before (with both
-    /// frames' vectors; when the frame before had no input, with this frame's alone),
-    /// then this frame's vectors kept for the next.
-    void carry(const io::ScheduledFrame& frame, sim::FramePixels& pixels)
-    {
-        if (!pixels.motion)
-            return;
-        if (m_vectors_number || resumed()) {  // (the shot's first frame has nothing to carry)
-            const bool consecutive = m_vectors_number == frame.number - 1;
-            if (!consecutive)
-                m_reporter.warning(format("frame {}: the frame before it has no input; the paper is carried by "
-                                          "frame {}'s vectors alone",
-                                          frame.number, frame.number));
-            if (auto c = motion::carry_between(consecutive ? &*m_vectors : nullptr, *pixels.motion,
-                                               float(m_job.params.real("disocclusionTolerance"))))
-                m_shot.carry(std::move(*c));
-        }
-        m_vectors = std::move(pixels.motion);
-        m_vectors_number = frame.number;
     }
 
     void deposit(const io::ScheduledFrame& frame, std::optional<sim::FramePixels> pixels)
@@ -401,7 +380,8 @@ private:
                                       fs::filename(*frame.input), pixels->clipped));
             m_warned_clipped = true;
         }
-        carry(frame, *pixels);
+        if (auto note = m_shot.carry_to(frame.number, *pixels))  // (temporal follow)
+            m_reporter.warning(*note);
         m_shot.deposit(*pixels);
         pixels.reset();  // the next frame's read takes its place (one frame in, as estimated)
         m_reporter.detail(format("step {}: deposit {}", frame.number, fs::filename(*frame.input)));
@@ -461,8 +441,6 @@ private:
     Keyboard m_keyboard;
     int m_show_map = -1;  ///< the map asked for by a number key, for the next step
     bool m_warned_clipped = false;
-    std::optional<sim::FrameVectors> m_vectors;  ///< temporal follow: the last frame's motion vectors
-    std::optional<int> m_vectors_number;        ///< and its number
     FrameWriterThread m_writer;  // (after what its callbacks use: destroyed first)
     FrameReadAhead m_read_ahead;
 };

@@ -66,9 +66,91 @@ Plane resolve_alpha(const FramePixels& frame, const StampRules& rules)
     return alpha;
 }
 
+namespace {
+
+/// A row's water: the frame's water layer, else alpha times waterAmount (per site where
+/// art direction gives it).
+void water_row(const FramePixels& frame, const StampRules& rules, int y, const float* a, float* water, int w)
+{
+    if (frame.water) {
+        const float* layer = frame.water->row(y);
+        for (int x = 0; x < w; ++x)
+            water[x] = std::max(layer[x], 0.f);
+    } else if (frame.water_amount) {
+        const float* amount = frame.water_amount->row(y);
+        for (int x = 0; x < w; ++x)
+            water[x] = a[x] * amount[x];
+    } else {
+        for (int x = 0; x < w; ++x)
+            water[x] = a[x] * rules.water_amount;
+    }
+}
+
+/// A row's pigment concentrations: the frame's own amounts, a palette's fit of its
+/// colour, or C = 1 - R ... (thesis eq. 6) at its coverage, each carried in the water
+/// (`per_water`: alpha / water).
+void pigment_rows(const FramePixels& frame, const StampRules& rules, Channels ch, int y, const float* water,
+                  const float* per_water, Stamp& stamp, int w)
+{
+    if (!frame.pigments.empty()) {
+        // The frame's own amounts (premultiplied) in its water.
+        for (int c = 0; c < ch.pigments; ++c) {
+            const float* amount = frame.pigments[size_t(c)].row(y);
+            float* conc = stamp.conc[size_t(c)].row(y);
+            for (int x = 0; x < w; ++x)
+                conc[x] = water[x] > 0.f ? std::max(amount[x], 0.f) / water[x] : 0.f;
+        }
+    } else if (rules.palette) {
+        // The palette's amounts that show the pixel's colour (docs/pigments.md).
+        const int n = rules.palette->pigments();
+        const float *r = frame.rgb[0].row(y), *g = frame.rgb[1].row(y), *b = frame.rgb[2].row(y);
+        float amounts[Palette::kMaxPigments];
+        for (int x = 0; x < w; ++x) {
+            if (!(per_water[x] > 0.f)) {  // no coverage (most of a frame): no fit, no pigment
+                for (int c = 0; c < n; ++c)
+                    stamp.conc[c].row(y)[x] = 0.f;  // (the bits of amounts x 0: the amounts are >= 0)
+                continue;
+            }
+            rules.palette->amounts({r[x], g[x], b[x]}, amounts);
+            for (int c = 0; c < n; ++c)
+                stamp.conc[c].row(y)[x] = amounts[c] * per_water[x];
+        }
+    } else {
+        for (int c = 0; c < 3 && c < ch.pigments; ++c) {
+            const float* rgb = frame.rgb[c].row(y);
+            float* conc = stamp.conc[c].row(y);
+            for (int x = 0; x < w; ++x)
+                conc[x] = clampf(1.f - rgb[x], 0.f, 1.f) * per_water[x];
+        }
+        for (int c = 3; c < ch.pigments; ++c)  // pigments past CMY: none in a frame
+            std::fill(stamp.conc[c].row(y), stamp.conc[c].row(y) + w, 0.f);
+    }
+}
+
+/// A row's glue: the frame's glue layer, else glueAmount (per site where art direction
+/// gives it).
+void glue_row(const FramePixels& frame, const StampRules& rules, int y, float* glue, int w)
+{
+    if (frame.glue) {
+        const float* layer = frame.glue->row(y);
+        for (int x = 0; x < w; ++x)
+            glue[x] = std::max(layer[x], 0.f);
+    } else if (frame.glue_amount) {
+        std::copy(frame.glue_amount->row(y), frame.glue_amount->row(y) + w, glue);
+    } else {
+        std::fill(glue, glue + w, rules.glue_amount);
+    }
+}
+
+}  // namespace
+
 Stamp build_stamp(const FramePixels& frame, const StampRules& rules, Channels ch)
 {
     const int w = frame.rgb[0].width(), h = frame.rgb[0].height();
+    if (!frame.pigments.empty() && int(frame.pigments.size()) != ch.pigments)
+        throw Error(ErrorKind::internal, "a frame's pigments differ in number from the pigments carried");
+    if (frame.pigments.empty() && rules.palette && rules.palette->pigments() != ch.pigments)
+        throw Error(ErrorKind::internal, "a palette of another size than the pigments carried");
     // Every site of every plane is written below; deposit() reads no padding.
     Stamp stamp;
     stamp.water = Plane(w, h, Plane::Uninitialized{});
@@ -79,73 +161,17 @@ Stamp build_stamp(const FramePixels& frame, const StampRules& rules, Channels ch
         float* a = alpha.data();
         alpha_row(frame, rules, y, a);
         float* water = stamp.water.row(y);
-        if (frame.water) {
-            const float* layer = frame.water->row(y);
-            for (int x = 0; x < w; ++x)
-                water[x] = std::max(layer[x], 0.f);
-        } else if (frame.water_amount) {
-            const float* amount = frame.water_amount->row(y);
-            for (int x = 0; x < w; ++x)
-                water[x] = a[x] * amount[x];
-        } else {
-            for (int x = 0; x < w; ++x)
-                water[x] = a[x] * rules.water_amount;
-        }
-        // A pixel deposits the pigment of its colour, C = 1 - R ... (thesis eq. 6) at
-        // its coverage alpha, and the alpha pigment at alpha: amounts, carried in its
-        // water as concentrations (amount / water), so that where the ink stays, it
-        // shows the pixel's colour whatever water carried it (render.h).
+        water_row(frame, rules, y, a, water, w);
+        // A pixel deposits the pigment of its colour at its coverage alpha, and the alpha
+        // pigment at alpha: amounts, carried in its water as concentrations (amount /
+        // water), so that where the ink stays, it shows the pixel's colour whatever water
+        // carried it (render.h).
         std::vector<float> per_water_row(static_cast<size_t>(w));
         float* per_water = per_water_row.data();
         for (int x = 0; x < w; ++x)
             per_water[x] = water[x] > 0.f ? a[x] / water[x] : 0.f;
-        if (!frame.pigments.empty()) {
-            // The frame's own amounts (premultiplied) in its water.
-            if (int(frame.pigments.size()) != ch.pigments)
-                throw Error(ErrorKind::internal, "a frame's pigments differ in number from the pigments carried");
-            for (int c = 0; c < ch.pigments; ++c) {
-                const float* amount = frame.pigments[size_t(c)].row(y);
-                float* conc = stamp.conc[size_t(c)].row(y);
-                for (int x = 0; x < w; ++x)
-                    conc[x] = water[x] > 0.f ? std::max(amount[x], 0.f) / water[x] : 0.f;
-            }
-        } else if (rules.palette) {
-            // The palette's amounts that show the pixel's colour (docs/pigments.md).
-            const int n = rules.palette->pigments();
-            if (n != ch.pigments)
-                throw Error(ErrorKind::internal, "a palette of another size than the pigments carried");
-            const float *r = frame.rgb[0].row(y), *g = frame.rgb[1].row(y), *b = frame.rgb[2].row(y);
-            float amounts[Palette::kMaxPigments];
-            for (int x = 0; x < w; ++x) {
-                if (!(per_water[x] > 0.f)) {  // no coverage (most of a frame): no fit, no pigment
-                    for (int c = 0; c < n; ++c)
-                        stamp.conc[c].row(y)[x] = 0.f;  // (the bits of amounts x 0: the amounts are >= 0)
-                    continue;
-                }
-                rules.palette->amounts({r[x], g[x], b[x]}, amounts);
-                for (int c = 0; c < n; ++c)
-                    stamp.conc[c].row(y)[x] = amounts[c] * per_water[x];
-            }
-        } else {
-            for (int c = 0; c < 3 && c < ch.pigments; ++c) {
-                const float* rgb = frame.rgb[c].row(y);
-                float* conc = stamp.conc[c].row(y);
-                for (int x = 0; x < w; ++x)
-                    conc[x] = clampf(1.f - rgb[x], 0.f, 1.f) * per_water[x];
-            }
-            for (int c = 3; c < ch.pigments; ++c)  // pigments past CMY: none in a frame
-                std::fill(stamp.conc[c].row(y), stamp.conc[c].row(y) + w, 0.f);
-        }
-        float* glue = stamp.conc[ch.glue()].row(y);
-        if (frame.glue) {
-            const float* layer = frame.glue->row(y);
-            for (int x = 0; x < w; ++x)
-                glue[x] = std::max(layer[x], 0.f);
-        } else if (frame.glue_amount) {
-            std::copy(frame.glue_amount->row(y), frame.glue_amount->row(y) + w, glue);
-        } else {
-            std::fill(glue, glue + w, rules.glue_amount);
-        }
+        pigment_rows(frame, rules, ch, y, water, per_water, stamp, w);
+        glue_row(frame, rules, y, stamp.conc[ch.glue()].row(y), w);
         if (ch.alpha_pigment)
             std::copy(per_water, per_water + w, stamp.conc[ch.alpha()].row(y));
     });

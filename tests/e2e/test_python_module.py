@@ -51,6 +51,37 @@ def test_a_shot_driven_from_python_matches_the_cli_bit_for_bit(tmp):
     assert cli[..., 3].max() > 0.1  # there is ink to compare
 
 
+def test_a_moving_shot_driven_from_python_is_carried_as_the_cli_carries_it(tmp):
+    """temporal follow: deposit_file reads each frame's motion vectors and the shot carries
+    its paper and ink by them before the deposit (app::Shot::carry_to), as the CLI does."""
+    w, h, speed = 64, 40, 3.0
+    for n in range(1, 5):
+        rgba = stroke_rgba(w=w, h=h, cx=16 + speed * (n - 1), cy=20, r=7)
+        vectors = np.zeros((h, w, 2), np.float32)
+        vectors[..., 0] = -speed  # backward, y down: everything came from the left
+        write_image(str(tmp / ("pan.%04d.exr" % n)), np.concatenate([rgba, vectors], -1), dtype="float",
+                    channels=["R", "G", "B", "A", "mv.x", "mv.y"], premultiply=True)
+    follow = dict(temporal="follow", motionVectors="custom", motionLayer="mv", motionX="x", motionY="y",
+                  motionDirection="backward", motionYAxis="down", stepsPerFrame=20, outputDataType="float")
+    args = []
+    for k, v in follow.items():
+        args += ["--set", "%s=%s" % (k, v)]
+    rc, _, err = run(tmp / "pan.#.exr", "-o", tmp / "cli.#.exr", "--aov", "grain", "-q", *args)
+    assert rc == 0, err
+    sim = inkplay.Simulation(w, h, paper_dir=str(tmp), **follow)
+    for n in range(1, 5):
+        sim.deposit_file(str(tmp / ("pan.%04d.exr" % n)))
+        sim.step()
+        sim.write(str(tmp / ("py.%04d.exr" % n)), aovs=["grain"])
+    for n in range(1, 5):
+        cli, spec = read_image(str(tmp / ("cli.%04d.exr" % n)))
+        py, _ = read_image(str(tmp / ("py.%04d.exr" % n)))
+        assert np.array_equal(cli, py), n
+    grain = list(spec.channelnames).index("grain.Y")
+    first, _ = read_image(str(tmp / "cli.0001.exr"))
+    assert not np.array_equal(first[..., grain], cli[..., grain])  # the paper moved: there was a carry
+
+
 def test_render_is_the_frame_before_colour_conversion(tmp):
     paths = shot(tmp, 1)
     sim = inkplay.Simulation(64, 48, **SETTINGS)
