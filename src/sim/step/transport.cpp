@@ -206,6 +206,13 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
     rates_row.resize(size_t(width));
     fixed_row.resize(size_t(width));
     touched_row.resize(size_t(width));
+    // The fixture's rates a row, as art direction gives them per site or, where it does
+    // not, the shot's value at every site: the rate loop then reads a row either way
+    // (no branch a site: it vectorises).
+    const std::vector<float> mu_row(size_t(width), p.mu), xi_row(size_t(width), p.xi), eta_row(size_t(width), p.eta);
+    auto rate_row = [&](const Plane* at, const std::vector<float>& shot, int y) {
+        return at ? at->row(y) : shot.data() - tile.x0;
+    };
     // per link and site of a row: the net water in, it weighed by the donor's share,
     // the diffusion's mixing
     std::vector<float> link_in(size_t(kLinks) * size_t(width)), link_weight(link_in.size()),
@@ -295,24 +302,33 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
         // loop of its own (they vectorise), then a palette's exchange.
         float* h = st.h.row(y);
         float* trim = st.rho_trim.row(y);
-        const float *mu = site_row(p.mu_at, y), *xi = site_row(p.xi_at, y), *eta = site_row(p.eta_at, y);
+        const float* mu = rate_row(p.mu_at, mu_row, y);
+        const float* xi = rate_row(p.xi_at, xi_row, y);
+        const float* eta = rate_row(p.eta_at, eta_row, y);
         const float* grain = st.grain.row(y);
         float* rate = rates_row.data() - tile.x0;
         float* fixed = fixed_row.data() - tile.x0;
         std::uint8_t* touched = touched_row.data() - tile.x0;
         const float* glue_amount = amounts.data() + size_t(glue) * size_t(width) - tile.x0;
+        // A site is touched when it was wet this step or pigment arrived...
+#pragma GCC ivdep
+        for (int x = tile.x0; x < tile.x1; ++x)
+            touched[x] = std::uint8_t((rho_prev[x] > 0.f) | (rho[x] > 0.f));
+        for (int c = 0; c < nc; ++c) {
+            const float* amount = amounts.data() + size_t(c) * size_t(width) - tile.x0;
+#pragma GCC ivdep
+            for (int x = tile.x0; x < tile.x1; ++x)
+                touched[x] |= std::uint8_t(amount[x] != 0.f);
+        }
+        // ...and settles at its rate: everything where it is dry (fixture_rate gives 1
+        // there whatever the rest computed, so every site computes it).
+        const float fibre_fixture = p.fibre_fixture, grain_mean = st.grain_mean;
+#pragma GCC ivdep
         for (int x = tile.x0; x < tile.x1; ++x) {
-            bool any = rho_prev[x] > 0.f || rho[x] > 0.f;  // else never wet this step...
-            for (int c = 0; c < nc; ++c)
-                any |= amounts[size_t(c) * size_t(width) + size_t(x - tile.x0)] != 0.f;  // ...and nothing arrived
-            touched[x] = any;
-            const bool wet = rho[x] > 0.f;
             // The water the pigment was carried in: what is here and what went to the air.
             const float water = rho[x] + evaporated[x];
-            rate[x] = wet ? fixture_rate(rho_prev[x], rho[x], glue_amount[x] / water, evaporated[x],
-                                         at_site(mu, p.mu, x), at_site(xi, p.xi, x), at_site(eta, p.eta, x),
-                                         fibre_settling(p.fibre_fixture, grain[x], st.grain_mean))
-                          : 1.f;
+            rate[x] = fixture_rate(rho_prev[x], rho[x], glue_amount[x] / water, evaporated[x], mu[x], xi[x], eta[x],
+                                   fibre_settling(fibre_fixture, grain[x], grain_mean));
             fixed[x] = 0.f;
         }
         for (int c = 0; c < nc; ++c) {
