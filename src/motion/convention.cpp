@@ -96,7 +96,15 @@ std::string find_layer(const Convention& c, const std::vector<std::string>& name
 Channels find_channels(const Convention& c, const std::vector<std::string>& names, const std::string& file)
 {
     const std::string layer = find_layer(c, names, file);
-    auto full = [&](const std::string& name) { return layer.empty() ? name : layer + "." + name; };
+    // A channel is looked for in the layer, unless it already names a layer of its own
+    // and the layer holds no channel of that name: a preset's `backward.u` with
+    // motionLayer `backward` is backward.u, not backward.backward.u.
+    auto full = [&](const std::string& name) {
+        if (layer.empty())
+            return name;
+        const std::string in_layer = layer + "." + name;
+        return has(names, in_layer) || name.find('.') == std::string::npos ? in_layer : name;
+    };
     Channels out;
     std::tie(out.x, out.negate_x) = signed_name(c.x);
     std::tie(out.y, out.negate_y) = signed_name(c.y);

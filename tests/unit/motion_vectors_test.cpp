@@ -93,6 +93,28 @@ TEST_CASE("the_vector_layer_is_found_by_its_ending_and_a_missing_one_names_the_f
                          doctest::Contains("ViewLayer.Depth"), Error);
 }
 
+TEST_CASE("naming_a_presets_own_layer_finds_its_channels_once")
+{
+    // Nuke's preset names backward.u and backward.v; a user who also sets motionLayer to
+    // `backward` means the same channels, not backward.backward.u.
+    const auto c = *motion::convention_of(with({{"motionVectors", "nuke-backward"}, {"motionLayer", "backward"}}),
+                                          "motion");
+    const std::vector<std::string> names = {"R", "G", "B", "A", "backward.u", "backward.v", "forward.u", "forward.v"};
+    const motion::Channels ch = motion::find_channels(c, names, "shot.0001.exr");
+    CHECK(ch.x == "backward.u");
+    CHECK(ch.y == "backward.v");
+    REQUIRE(ch.reverse);
+    CHECK(ch.reverse->first == "forward.u");
+    // A custom layer still prefixes bare names, and a layer that holds the dotted name wins.
+    const auto custom = *motion::convention_of(
+        with({{"motionVectors", "custom"}, {"motionLayer", "mv"}, {"motionX", "x"}, {"motionY", "y"}}), "motion");
+    CHECK(motion::find_channels(custom, {"R", "mv.x", "mv.y", "x", "y"}, "f.exr").x == "mv.x");
+    const auto nested = *motion::convention_of(
+        with({{"motionVectors", "nuke-backward"}, {"motionLayer", "pass"}}), "motion");
+    CHECK(motion::find_channels(nested, {"R", "pass.backward.u", "pass.backward.v", "backward.u", "backward.v"}, "f.exr").x ==
+          "pass.backward.u");
+}
+
 TEST_CASE("decoding_turns_pixels_y_up_into_sites_y_down_and_undoes_premultiplication")
 {
     motion::Convention c;
