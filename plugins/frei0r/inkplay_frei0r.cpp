@@ -195,6 +195,10 @@ struct Instance {
             session = std::make_unique<inkplay::app::Shot>(std::move(params), width, height, inkplay::app::Shot::Setup{});
             for (const auto& w : session->warnings())
                 std::fprintf(stderr, "inkplay frei0r: warning: %s\n", w.c_str());
+            if (session->follows())  // (what this host cannot give: said once, as bad settings are)
+                std::fprintf(stderr, "inkplay frei0r: warning: temporal = follow: a frei0r host hands over pictures "
+                                     "without motion vectors, so nothing is carried: each site takes ink where a "
+                                     "frame first covers it (a write-on)\n");
         } catch (const std::exception& e) {
             failed = e.what();
             std::fprintf(stderr, "inkplay frei0r: %s (frames pass through unchanged)\n", failed.c_str());

@@ -70,12 +70,14 @@ std::vector<std::string> assignments(const py::kwargs& kwargs)
     return out;
 }
 
-/// A (height, width, 2) array of velocities, in sites per step, y down.
-std::array<sim::Plane, 2> velocity_from_array(const py::array& input, int width, int height)
+/// A (height, width, 2) array of x and y per site (`what`, `units` for the message).
+std::array<sim::Plane, 2> planes_from_array(const py::array& input, int width, int height, const char* what,
+                                            const char* units)
 {
     if (input.ndim() != 3 || input.shape(0) != height || input.shape(1) != width || input.shape(2) != 2)
-        throw Error(ErrorKind::usage, "deposit: velocity must be an array of shape (" + std::to_string(height) + ", "
-                                          + std::to_string(width) + ", 2): x and y in sites per step, y down");
+        throw Error(ErrorKind::usage, std::string("deposit: ") + what + " must be an array of shape (" +
+                                          std::to_string(height) + ", " + std::to_string(width) + ", 2): x and y " +
+                                          units + ", y down");
     const auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(input);
     const auto v = a.unchecked<3>();
     std::array<sim::Plane, 2> out{sim::Plane(width, height), sim::Plane(width, height)};
@@ -210,7 +212,8 @@ public:
     std::pair<int, int> position() const { return {m_session->position().next_frame, m_session->position().steps_done}; }
 
     void deposit(const py::object& image, const std::optional<std::string>& colorspace, bool premultiplied,
-                 const std::optional<py::array>& velocity, const std::optional<py::dict>& maps)
+                 const std::optional<py::array>& velocity, const std::optional<py::dict>& maps,
+                 const std::optional<py::array>& motion)
     {
         if (!art::direction_of(m_session->params()).empty())  // (never ignored in silence)
             throw Error(ErrorKind::usage,
@@ -243,7 +246,16 @@ public:
         if (!from.empty())
             colour().convert({&pixels.rgb[0], &pixels.rgb[1], &pixels.rgb[2]}, from, colour().working_space());
         if (velocity)
-            pixels.velocity = velocity_from_array(*velocity, width(), height());
+            pixels.velocity = planes_from_array(*velocity, width(), height(), "velocity", "in sites per step");
+        if (motion && !m_session->follows())  // (never ignored in silence)
+            throw Error(ErrorKind::usage, "deposit: motion carries a shot in temporal follow; this one accumulates "
+                                          "(set temporal=follow)");
+        if (motion) {  // (temporal follow carries by them: app::Shot::carry_to)
+            auto [dx, dy] = planes_from_array(*motion, width(), height(), "motion",
+                                              "in sites, where each site's content was in the frame before less "
+                                              "where it is now");
+            pixels.motion = sim::FrameVectors{{std::move(dx), std::move(dy)}, false, std::nullopt};
+        }
         if (maps)
             art::give({maps_from_arrays(*maps, width(), height()), {}}, pixels);
         deposited(std::move(pixels));
@@ -376,13 +388,17 @@ PYBIND11_MODULE(inkplay, m)
                                "(frames deposited, steps run since the last one): what a checkpoint resumes at.")
         .def("deposit", &PySimulation::deposit, py::arg("image"), py::arg("colorspace") = py::none(),
              py::arg("premultiplied") = false, py::arg("velocity") = py::none(), py::arg("maps") = py::none(),
+             py::arg("motion") = py::none(),
              "Deposits a frame: a (height, width, 3|4) NumPy array (float, or uint8/uint16 as 0..1; straight "
              "colour unless premultiplied=True) in the working space unless `colorspace` names its space, or "
              "an OpenImageIO.ImageBuf (its space from `colorspace` or the config's file rules, its alpha as OIIO "
              "says). Alpha, water and glue follow the thesis' rules. `velocity`, a (height, width, 2) array in "
              "sites per step (y down), is imposed where the frame deposits, as a velocity layer is. `maps`, "
              "{parameter: (height, width) array}, gives parameters per site (art direction: those `inkplay -c` marks "
-             "per site), in the parameter's units, for this frame and the steps after it.")
+             "per site), in the parameter's units, for this frame and the steps after it. `motion`, a (height, width, "
+             "2) array of backward vectors in sites (where each site's content was in the frame before, less where "
+             "it is; y down), carries the shot's paper and ink before the deposit in temporal follow, as a file's "
+             "motion vectors do.")
         .def("deposit_file", &PySimulation::deposit_file, py::arg("path"),
              "Reads and deposits an image file exactly as the CLI does.")
         .def("step", &PySimulation::step, py::arg("steps") = py::none(),

@@ -233,6 +233,21 @@ def test_art_direction_is_refused_with_why_and_frames_pass_through(tmp, capfd):
     assert "a frei0r filter is handed one RGBA frame: it cannot" in capfd.readouterr().err
 
 
+def test_follow_says_once_that_a_frei0r_host_gives_no_motion_vectors(tmp, capfd):
+    cfg = tmp / "follow.txt"
+    cfg.write_text("temporal, follow\n")
+    host = Frei0r()
+    instance = host.lib.f0r_construct(W, H)
+    text = ctypes.c_char_p(str(cfg).encode())
+    host.lib.f0r_set_param_value(instance, ctypes.byref(text), 0)
+    for i in range(3):
+        out = host.update(instance, float(i), rgba8(i))
+    host.lib.f0r_destruct(instance)
+    assert out[..., 3].max() > 0  # it runs: a write-on
+    err = capfd.readouterr().err
+    assert err.count("hands over pictures without motion vectors") == 1, err
+
+
 def band8(w=W, h=H):
     """A band of ink across the whole frame."""
     rgba = np.zeros((h, w, 4), np.uint8)

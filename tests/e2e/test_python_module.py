@@ -52,15 +52,17 @@ def test_a_shot_driven_from_python_matches_the_cli_bit_for_bit(tmp):
 
 
 def test_a_moving_shot_driven_from_python_is_carried_as_the_cli_carries_it(tmp):
-    """temporal follow: deposit_file reads each frame's motion vectors and the shot carries
-    its paper and ink by them before the deposit (app::Shot::carry_to), as the CLI does."""
+    """temporal follow: deposit_file reads each frame's motion vectors, deposit takes them as
+    an array, and the shot carries its paper and ink by them before the deposit
+    (app::Shot::carry_to), as the CLI does."""
     w, h, speed = 64, 40, 3.0
+    vectors = np.zeros((h, w, 2), np.float32)
+    vectors[..., 0] = -speed  # backward, y down: everything came from the left
     for n in range(1, 5):
         rgba = stroke_rgba(w=w, h=h, cx=16 + speed * (n - 1), cy=20, r=7)
-        vectors = np.zeros((h, w, 2), np.float32)
-        vectors[..., 0] = -speed  # backward, y down: everything came from the left
         write_image(str(tmp / ("pan.%04d.exr" % n)), np.concatenate([rgba, vectors], -1), dtype="float",
                     channels=["R", "G", "B", "A", "mv.x", "mv.y"], premultiply=True)
+        write_image(str(tmp / ("rgba.%04d.exr" % n)), rgba, dtype="float", premultiply=True)
     follow = dict(temporal="follow", motionVectors="custom", motionLayer="mv", motionX="x", motionY="y",
                   motionDirection="backward", motionYAxis="down", stepsPerFrame=20, outputDataType="float")
     args = []
@@ -70,7 +72,10 @@ def test_a_moving_shot_driven_from_python_is_carried_as_the_cli_carries_it(tmp):
     assert rc == 0, err
     sim = inkplay.Simulation(w, h, paper_dir=str(tmp), **follow)
     for n in range(1, 5):
-        sim.deposit_file(str(tmp / ("pan.%04d.exr" % n)))
+        if n % 2:
+            sim.deposit_file(str(tmp / ("pan.%04d.exr" % n)))
+        else:
+            sim.deposit(oiio.ImageBuf(str(tmp / ("rgba.%04d.exr" % n))), motion=vectors)
         sim.step()
         sim.write(str(tmp / ("py.%04d.exr" % n)), aovs=["grain"])
     for n in range(1, 5):
@@ -80,6 +85,11 @@ def test_a_moving_shot_driven_from_python_is_carried_as_the_cli_carries_it(tmp):
     grain = list(spec.channelnames).index("grain.Y")
     first, _ = read_image(str(tmp / "cli.0001.exr"))
     assert not np.array_equal(first[..., grain], cli[..., grain])  # the paper moved: there was a carry
+    still = inkplay.Simulation(w, h, paper_dir=str(tmp), stepsPerFrame=2)
+    with pytest.raises(inkplay.Error, match="temporal follow"):  # never ignored in silence
+        still.deposit(oiio.ImageBuf(str(tmp / "rgba.0001.exr")), motion=vectors)
+    with pytest.raises(inkplay.Error, match=r"shape \(40, 64, 2\)"):
+        sim.deposit(oiio.ImageBuf(str(tmp / "rgba.0001.exr")), motion=vectors[:, :10])
 
 
 def test_render_is_the_frame_before_colour_conversion(tmp):
