@@ -140,7 +140,12 @@ void report_start(const Job& job, const ShotPlan& plan, const FrameSource& sourc
         reporter.info(line);
     for (const std::string& line : input.warnings)
         reporter.warning(line);
-    if (follow)
+    if (follow && params.text("motionVectors") == "none")
+        reporter.info(format("temporal follow without motion vectors (motionVectors none): nothing moves; each site "
+                             "takes ink once, where a frame first covers it (a write-on), and covered ink relaxes to "
+                             "the frame's colour by {:g} a frame",
+                             params.real("refreshRate")));
+    else if (follow)
         reporter.info(format("temporal follow: the paper moves with the {}, covered ink relaxes to the frame's colour "
                              "by {:g} a frame",
                              params.text("paperFollow") == "screen" ? "screen (it stays)" : params.text("paperFollow"),

@@ -286,3 +286,32 @@ def test_a_blender_shot_in_follow_leaves_no_trail_of_the_sphere(blender_pan, tmp
     assert trail.sum() > 300
     ink = {mode: read_image(str(tmp / ("%s.0006.exr" % mode)))[0][..., 3][trail].mean() for mode in "fa"}
     assert ink["a"] > 0.3 and ink["f"] < 0.05, ink
+
+
+def test_follow_without_motion_vectors_is_a_write_on_each_site_inked_once(tmp):
+    """A stroke being drawn (each frame the whole stroke so far, 8 frames, then frames
+    without input): in follow with motionVectors none, nothing moves and
+    each site takes ink once, so the stroke's oldest quarter dries as dark as its newest;
+    in accumulate every frame deposits again where it covers, and the oldest darkens."""
+    w, h = 160, 48
+    yy, xx = np.mgrid[0:h, 0:w]
+    for n in range(1, 9):
+        a = np.clip(6.5 - np.abs(yy - 24), 0, 1) * ((xx >= 20) & (xx < 20 + 15 * n))
+        img = np.zeros((h, w, 4), np.float32)
+        img[..., :3] = np.array([0.30, 0.40, 0.70], np.float32) * (a[..., None] > 0)
+        img[..., 3] = a
+        write_image(str(tmp / ("w.%04d.tif" % n)), img)
+    quarters = {}
+    for mode in ("accumulate", "follow"):
+        rc, _, err = run(tmp / "w.#.tif", "-o", tmp / (mode + ".#.exr"), "--set", "temporal=" + mode, "--set",
+                         "stepsPerFrame=10", "--set", "simStepExit=60")
+        assert rc == 0, err
+        if mode == "follow":
+            assert "a write-on" in err  # the start-up report says what the mode does
+        px, _ = read_image(str(tmp / (mode + ".0060.exr")))
+        alpha = px[21:28, :, 3]  # the ink's opacity over white, along the stroke's middle rows
+        quarters[mode] = [alpha[:, 20 + 30 * i:50 + 30 * i].mean() for i in range(4)]
+    print(quarters)
+    follow, accumulate = quarters["follow"], quarters["accumulate"]
+    assert max(follow) < 1.25 * min(follow)  # (measured: 1.18, the oldest 0.95 of the newest)
+    assert accumulate[0] > 1.3 * accumulate[3]  # (1.64: why a write-on needs follow)
