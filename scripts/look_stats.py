@@ -15,6 +15,9 @@ where D > 0.1 max(D). Then
   crust                share of the stain's sites whose optical density (-log10 of
                        the luminance over white) is over 3x the core's median: a
                        near-black outline, not a band (ink: at most 0.005)
+  outline              mean D of the stain's outermost sites (its 1-px boundary inside
+                       it) / mean D of the three sites inside them: a dark line drawn
+                       round the stain rather than a band that fades in (ink: at most 1.1)
   coverage, area       how much of the frame the stain covers
 
 and, with --stroke, the seams of a stroke laid down over frames (one segment per
@@ -138,6 +141,10 @@ def stain_stats(D):
         stats["core_density"] = core_mean
         od = -np.log10(np.clip(1.0 - D, 1e-4, 1.0))
         stats["crust"] = float((od[stain] > 3 * np.median(od[core])).mean())
+        inside = erode(stain, 1)
+        behind = inside & ~erode(stain, 4)
+        if behind.any():
+            stats["outline"] = float(D[stain & ~inside].mean()) / float(D[behind].mean())
     return stats
 
 
@@ -199,6 +206,7 @@ TARGETS = {  # docs/look.md: what ink on absorbent paper shows
     "texture": ">= 0.04",
     "seam_ratio": "<= 1.5",
     "crust": "<= 0.005",
+    "outline": "<= 1.1",
     "harmonic_4": "<= 0.01",
     "harmonic_8": "<= 0.01",
 }

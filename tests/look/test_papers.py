@@ -2,6 +2,7 @@
 with more feathery fronts, than on smooth watercolour paper (hot-press); every preset
 dries a drop in time."""
 import numpy as np
+import pytest
 
 from conftest import DRY_BY, dried, drop, look_stats, write_image
 
@@ -59,3 +60,22 @@ def test_a_flat_wash_dried_shows_its_paper_and_blank_stays_flat(tmp):
             assert texture >= least[paper], paper
             assert texture <= 0.15, paper  # the paper shows, it does not take over
         assert abs(edges / D[8:-8, 8:-8].mean() - 1) < 0.02, paper
+
+
+@pytest.mark.parametrize("paper", [
+    pytest.param("xuan", marks=pytest.mark.xfail(strict=True, reason="a one-site dark outline: 1.23 (docs/look.md)")),
+    pytest.param("sized-xuan", marks=pytest.mark.xfail(strict=True, reason="a one-site dark outline: 1.14")),
+    "cold-press",
+    "hot-press",
+])
+def test_a_dried_drop_has_no_dark_line_round_it(tmp, paper):
+    """The crust's softer form, seen at 400 % on the demo: where the outermost site of a
+    stain is darker than the three sites inside it, the stain reads as drawn round with a
+    dark line, even when no site is near-black. docs/look.md asks at most 1.1; on the xuan
+    papers the tips of the feathers dry darker (evaporation at three dry sides leaves
+    their pigment there): an expected failure until a mechanism spreads it into a band."""
+    drop(tmp / "drop.tif", WASH)
+    D, _ = dried(tmp, paper, tmp / "drop.tif", "paper=" + paper)
+    s = look_stats.stain_stats(D)
+    print(paper, "outline %.3f" % s["outline"])
+    assert s["outline"] <= 1.1, paper
