@@ -44,25 +44,19 @@ void Reporter::detail(const std::string& line)
     std::fprintf(m_stream, "%s\n", line.c_str());
 }
 
-void Reporter::frame_failed(int frame, const std::string& reason)
+void Reporter::farm_frame_line(int frame, const char* what, const std::string& reason)
 {
     std::lock_guard lock(m_mutex);
     if (m_style != ProgressStyle::farm)
         return;
-    std::string one_line = reason.substr(0, reason.find('\n'));
-    std::fprintf(m_stream, "inkplay: frame %d FAILED: %s\n", frame, one_line.c_str());
+    const std::string one_line = reason.substr(0, reason.find('\n'));
+    std::fprintf(m_stream, "inkplay: frame %d %s: %s\n", frame, what, one_line.c_str());
     std::fflush(m_stream);
 }
 
-void Reporter::frame_interrupted(int frame, const std::string& reason)
-{
-    std::lock_guard lock(m_mutex);
-    if (m_style != ProgressStyle::farm)
-        return;
-    std::string one_line = reason.substr(0, reason.find('\n'));
-    std::fprintf(m_stream, "inkplay: frame %d interrupted: %s\n", frame, one_line.c_str());
-    std::fflush(m_stream);
-}
+void Reporter::frame_failed(int frame, const std::string& reason) { farm_frame_line(frame, "FAILED", reason); }
+
+void Reporter::frame_interrupted(int frame, const std::string& reason) { farm_frame_line(frame, "interrupted", reason); }
 
 void Reporter::warning(const std::string& line)
 {

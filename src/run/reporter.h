@@ -39,6 +39,8 @@ public:
 
 private:
     void end_bar();
+    /// A farm's line about one frame: "inkplay: frame N <what>: <the reason's first line>".
+    void farm_frame_line(int frame, const char* what, const std::string& reason);
     Verbosity m_verbosity;
     ProgressStyle m_style;
     std::FILE* m_stream;

@@ -220,13 +220,19 @@ def test_a_seek_backwards_restarts_and_the_same_time_repeats_the_frame():
     host.lib.f0r_destruct(instance)
 
 
-def test_art_direction_is_refused_with_why_and_frames_pass_through(tmp, capfd):
-    cfg = tmp / "directed.txt"
-    cfg.write_text("map waterAmount, ctrl.R, 0.5, 4\n")
+def filter_with_config(tmp, name, text):
+    """A filter instance whose config parameter names a file holding `text`."""
+    cfg = tmp / name
+    cfg.write_text(text)
     host = Frei0r()
     instance = host.lib.f0r_construct(W, H)
-    text = ctypes.c_char_p(str(cfg).encode())
-    host.lib.f0r_set_param_value(instance, ctypes.byref(text), 0)
+    path = ctypes.c_char_p(str(cfg).encode())
+    host.lib.f0r_set_param_value(instance, ctypes.byref(path), 0)
+    return host, instance
+
+
+def test_art_direction_is_refused_with_why_and_frames_pass_through(tmp, capfd):
+    host, instance = filter_with_config(tmp, "directed.txt", "map waterAmount, ctrl.R, 0.5, 4\n")
     frame = rgba8(0)
     assert np.array_equal(host.update(instance, 0.0, frame), frame)
     host.lib.f0r_destruct(instance)
@@ -234,12 +240,7 @@ def test_art_direction_is_refused_with_why_and_frames_pass_through(tmp, capfd):
 
 
 def test_follow_says_once_that_a_frei0r_host_gives_no_motion_vectors(tmp, capfd):
-    cfg = tmp / "follow.txt"
-    cfg.write_text("temporal, follow\n")
-    host = Frei0r()
-    instance = host.lib.f0r_construct(W, H)
-    text = ctypes.c_char_p(str(cfg).encode())
-    host.lib.f0r_set_param_value(instance, ctypes.byref(text), 0)
+    host, instance = filter_with_config(tmp, "follow.txt", "temporal, follow\n")
     for i in range(3):
         out = host.update(instance, float(i), rgba8(i))
     host.lib.f0r_destruct(instance)
