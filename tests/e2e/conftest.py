@@ -87,8 +87,10 @@ def render_blender(folder, frames, *args):
     real renderer's frames, never files of ours; Blender is installed by
     scripts/install-deps.sh --test, so a missing one fails the test."""
     assert shutil.which("blender"), "blender is installed by scripts/install-deps.sh --test"
+    # (the sanitizer stage preloads its runtimes into the plugins' hosts: not into Blender)
+    env = {k: v for k, v in os.environ.items() if k not in ("LD_PRELOAD", "ASAN_OPTIONS")}
     p = subprocess.run(["blender", "-b", "-P", os.path.join(SOURCE, "tests/blender/scene.py"), "--", str(folder),
-                        "--frames", str(frames), *args], capture_output=True, text=True, timeout=600)
+                        "--frames", str(frames), *args], capture_output=True, text=True, timeout=600, env=env)
     last = folder / ("shot.%04d.exr" % frames)
     assert p.returncode == 0 and last.exists(), p.stdout[-2000:] + p.stderr[-2000:]
     return folder

@@ -10,7 +10,7 @@ import numpy as np
 import OpenImageIO as oiio
 import pytest
 
-from conftest import SOURCE, read_image, run, stroke_rgba, write_image
+from conftest import SOURCE, read_image, render_blender, run, stroke_rgba, write_image
 
 sys.path.insert(0, os.environ.get("INKPLAY_PYTHON_DIR", os.path.join(SOURCE, "build", "python")))
 import inkplay  # noqa: E402
@@ -90,6 +90,28 @@ def test_a_moving_shot_driven_from_python_is_carried_as_the_cli_carries_it(tmp):
         still.deposit(oiio.ImageBuf(str(tmp / "rgba.0001.exr")), motion=vectors)
     with pytest.raises(inkplay.Error, match=r"shape \(40, 64, 2\)"):
         sim.deposit(oiio.ImageBuf(str(tmp / "rgba.0001.exr")), motion=vectors[:, :10])
+
+
+def test_a_blender_shot_in_follow_driven_from_python_gives_the_clis_frames(tmp):
+    """The real client: Cycles' frames with their Vector pass (a sphere crossing and
+    rising, the camera panning), carried in follow from Python exactly as the CLI does."""
+    shot = render_blender(tmp / "blender", 4, "--pan", "2", "--rise", "1.5")
+    follow = dict(temporal="follow", motionVectors="blender", stepsPerFrame=4, outputDataType="float")
+    args = []
+    for k, v in follow.items():
+        args += ["--set", "%s=%s" % (k, v)]
+    rc, _, err = run(shot / "shot.#.exr", "-o", tmp / "cli.#.exr", "-q", *args)
+    assert rc == 0, err
+    first, _ = read_image(str(shot / "shot.0001.exr"))
+    sim = inkplay.Simulation(first.shape[1], first.shape[0], paper_dir=str(tmp), **follow)
+    for n in range(1, 5):
+        sim.deposit_file(str(shot / ("shot.%04d.exr" % n)))
+        sim.step()
+        sim.write(str(tmp / ("py.%04d.exr" % n)))
+        cli, _ = read_image(str(tmp / ("cli.%04d.exr" % n)))
+        py, _ = read_image(str(tmp / ("py.%04d.exr" % n)))
+        assert np.array_equal(cli, py), n
+    assert cli[..., 3].max() > 0.1  # there is ink to compare
 
 
 def test_render_is_the_frame_before_colour_conversion(tmp):
