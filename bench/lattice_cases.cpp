@@ -88,6 +88,7 @@ Stepper lbm_stepper(int w, int h)
     if (g_reference)
         lbm->scratch.need_lattice(w, h);
     lbm->scratch.transport.need(w, h);  // (streaming records the links' water for the transport)
+    lbm->scratch.need_dry_share(w, h);  // (a wet sheet: no dry paper near any site, edge_band.h)
     // The fast path's passes must see the same bands: fixed ones, whole rows of 16.
     for (int y = 0; y < h; y += 16) {
         sim::fast::TileRow band;
@@ -127,17 +128,19 @@ Stepper lbm_stepper(int w, int h)
                     rows([&](sim::Tile t, sim::TileBooks&) { sim::collide(st, p, t); });
                     rows([&](sim::Tile t, sim::TileBooks&) { sim::stream(st, p, lbm->scratch, t); });
                     std::swap(st.f, lbm->scratch.f);
-                    rows([&](sim::Tile t, sim::TileBooks& b) { sim::macroscopic(st, p, t, b); });
+                    rows([&](sim::Tile t, sim::TileBooks& b) { sim::macroscopic(st, p, lbm->scratch.dry_share, t, b); });
                 } else {  // as the fast path runs them: one sweep per band, its last row apart
                     for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks&) {
                         sim::fast::collide(st, p, sim::fast::last_row(band.tiles[0]));
                     });
                     const auto lattice = sim::fast::streamed_lattice(st);
                     for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
-                        sim::fast::stream_band(st, lbm->scratch.transport.flux, p, lattice, st.rho_prev, band, &b, false);
+                        sim::fast::stream_band(st, lbm->scratch.transport.flux, p, lattice, st.rho_prev, lbm->scratch.dry_share,
+                                               band, &b, false);
                     });
                     for_each_band([&](const sim::fast::TileRow& band, sim::TileBooks& b) {
-                        sim::fast::macroscopic(st, lattice, st.rho_prev, p, sim::fast::last_row(band.tiles[0]), b);
+                        sim::fast::macroscopic(st, lattice, st.rho_prev, p, lbm->scratch.dry_share,
+                                               sim::fast::last_row(band.tiles[0]), b);
                     });
                     sim::fast::rename_streamed_planes(st);
                     std::swap(st.rho, st.rho_prev);

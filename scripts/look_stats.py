@@ -48,6 +48,14 @@ def srgb_to_linear(v):
 
 def read_density(path, space="acescg"):
     """D = 1 - luminance of the frame over white, as a float64 array (h, w)."""
+    over, weights = read_over_white(path, space)
+    lum = over @ np.array(weights)
+    return np.clip(1.0 - lum, 0.0, 1.0)
+
+
+def read_over_white(path, space="acescg"):
+    """The frame over white paper in linear light, (h, w, 3) float64, and the
+    luminance weights of its primaries."""
     import OpenImageIO as oiio
 
     buf = oiio.ImageBuf(path)
@@ -68,8 +76,7 @@ def read_density(path, space="acescg"):
     else:  # display-referred, straight alpha: to linear, then over white
         over = srgb_to_linear(np.clip(rgb, 0, 1)) * alpha[..., None] + (1.0 - alpha)[..., None]
         weights = LUMINANCE["rec709"]
-    lum = over @ np.array(weights)
-    return np.clip(1.0 - lum, 0.0, 1.0)
+    return over, weights
 
 
 def _shift_min(m, offsets):
@@ -116,17 +123,34 @@ def box_count_dimension(edge, sizes=(2, 4, 8, 16, 32)):
     return -float(slope)
 
 
+def stain_regions(D):
+    """(stain, band, core) masks of a dried stain: the sites over a tenth of the peak
+    density; the 3 sites inside its opened outline (edge darkening's band); the
+    sites 9 further in."""
+    stain = D > 0.1 * float(D.max())
+    body = dilate(erode(stain, 4), 4) & stain
+    return stain, body & ~erode(body, 3), erode(body, 9)
+
+
+def band_hue_angle(over, D):
+    """The angle, in degrees, between the hues of the stain's band and of its core: the
+    directions of their mean optical densities per primary (-log10 of the light the
+    ink lets through over white). 0 when the rim darkens in the core's own hue."""
+    _, band, core = stain_regions(D)
+    od = -np.log10(np.clip(over, 1e-4, 1.0))
+    a, b = od[band].mean(axis=0), od[core].mean(axis=0)
+    cos = float(a @ b) / float(np.linalg.norm(a) * np.linalg.norm(b))
+    return math.degrees(math.acos(min(1.0, cos)))
+
+
 def stain_stats(D):
     """The statistics of one dried stain (docs/look.md), as a dict."""
     peak = float(D.max())
     if peak <= 0:
         return {"area": 0}
-    stain = D > 0.1 * peak
+    stain, band, core = stain_regions(D)
     edge = boundary(stain)
     area = int(stain.sum())
-    body = dilate(erode(stain, 4), 4) & stain
-    band = body & ~erode(body, 3)
-    core = erode(body, 9)
     stats = {
         "area": area,
         "coverage": area / D.size,
@@ -202,7 +226,8 @@ def seams(D, row, joints, half_width=4, trend=8, window=2):
 
 TARGETS = {  # docs/look.md: what ink on absorbent paper shows
     "boundary_dimension": ">= 1.15",
-    "edge_darkening": ">= 1.15",
+    "edge_darkening": "1.15 - 1.6",
+    "band_hue_degrees": "<= 3",
     "texture": ">= 0.04",
     "seam_ratio": "<= 1.5",
     "crust": "<= 0.005",
@@ -221,8 +246,11 @@ def main(argv=None):
     ap.add_argument("--harmonics", action="store_true", help="the radius' 4- and 8-fold harmonics (isotropy)")
     ap.add_argument("--json", action="store_true", help="one JSON object on stdout")
     args = ap.parse_args(argv)
-    D = read_density(args.frame, args.space)
+    over, weights = read_over_white(args.frame, args.space)
+    D = np.clip(1.0 - over @ np.array(weights), 0.0, 1.0)
     stats = stain_stats(D)
+    if "edge_darkening" in stats:
+        stats["band_hue_degrees"] = band_hue_angle(over, D)
     if args.stroke is not None:
         if not args.joints:
             ap.error("--stroke needs --joints")

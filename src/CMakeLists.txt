@@ -19,7 +19,7 @@ add_library(inkplay_sim STATIC
   sim/state.cpp sim/stamp.cpp sim/simulation.cpp sim/render.cpp sim/site_params.cpp sim/plane_sums.cpp
   # step/: the phases of a step, plain (the reference) and fast/ (the same bits)
   sim/step/deposit.cpp sim/step/seep.cpp sim/step/blocking.cpp sim/step/collide.cpp sim/step/stream.cpp
-  sim/step/macroscopic.cpp sim/step/transport.cpp sim/step/fixture.cpp sim/step/traffic.cpp
+  sim/step/macroscopic.cpp sim/step/edge_band.cpp sim/step/transport.cpp sim/step/fixture.cpp sim/step/traffic.cpp
   sim/step/fast/blocking.cpp sim/step/fast/collide.cpp sim/step/fast/deposit.cpp sim/step/fast/seep.cpp
   sim/step/fast/stream.cpp sim/step/fast/macroscopic.cpp
   # paper/: the generated paper, and papers blended over it inside objects

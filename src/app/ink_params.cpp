@@ -31,6 +31,7 @@ sim::InkParams ink_params(const config::ParamSet& ps)
     p.theta = r("theta");
     p.epsilon_s = r("epsilonS");
     p.epsilon_b = r("epsilonB");
+    p.edge_band = r("edgeBand");
     p.epsilon_relief = r("epsilonRelief");
     p.pf_back_distribution = r("pfBackDistribution");
     p.gamma = r("gamma");

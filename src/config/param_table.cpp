@@ -155,12 +155,17 @@ std::vector<ParamDef> make_table()
              "half of MoXi's 0.002: the ink spreads before it dries, and a drop 100 sites across still dries in "
              "under 2000 steps (docs/look.md)"),
         real("epsilonB", "0.02", closed(0, 1, "water per step, like epsilonS"), flow,
-             "boundary evaporation: water a wet site loses per step in addition where its sides face dry paper "
-             "(x its exposure: 1 with every neighbour dry)",
+             "boundary evaporation: water a wet site loses per step in addition where dry paper is near it "
+             "(x the share of dry paper around it over the band edgeBand)",
              "MoXi publishes 5e-5, for a loss of bounced distributions; as a rate at the boundary it darkens the "
-             "rim, but barely (a disc's rim/interior pigment 0.662 -> 0.672, tests/unit/sim_effects_test.cpp); "
-             "0.02 gives the rim of real ink (edge darkening ~1.3, docs/look.md): the water that replaces what "
-             "evaporates there brings its pigment"),
+             "rim, but barely (tests/unit/sim_effects_test.cpp); 0.02 over the band gives the rim of real ink "
+             "(docs/look.md): the water that flows out to replace what evaporates there brings its pigment"),
+        real("edgeBand", "2.5", closed(0.5, 4, "sites: the band reaches 2.5 x this inwards, at most 10 sites"), flow,
+             "width of the band near dry paper over which epsilonB acts: the sigma, in sites, of the Gaussian that "
+             "weighs the dry paper around each site (normalised so that a straight edge loses epsilonB x 0.3 per "
+             "step and site of its length)",
+             "a drop evaporates fastest near its edge and less further in (Deegan 1997): the rim darkens as a band "
+             "a few sites wide, not as a one-site line"),
         real("epsilonRelief", "0.5", closed(0, 1), flow,
              "how much the paper's relief varies the surface evaporation: epsilonS x (1 + epsilonRelief (2 relief - "
              "1)); unless set, 0 with a palette of granulating pigments (they show the relief by settling in its valleys)",
@@ -179,15 +184,16 @@ std::vector<ParamDef> make_table()
         real("varsigma", "0.01", Range{0, 10, true, false, {}}, pig, "speed at which hindrance reaches gamma",
              "only nearly still water (below 0.01 sites per step) holds its pigment back: light fringe"),
         // --- Fixture ---
-        real("eta", "0.002", closed(0, 1), fix, "least fraction of flow pigment that settles per step",
-             "a slow constant settling, so still water stains too"),
+        real("eta", "0.0005", closed(0, 1), fix, "least fraction of flow pigment that settles per step",
+             "a slow constant settling, so still water stains too, slow enough that most pigment is still in the "
+             "water when the drying flow carries it to the rim (at 0.002 it settles where it landed: no band)"),
         real("mu", "0.15", closed(0, 1), fix, "water depth below which settling speeds up",
              "pigment settles in the thin water near the edges first"),
         real("xi", "1", closed(0, 100), fix, "how much glue raises mu (faster settling with glue)",
              "gluey ink (0.3) settles in water up to 0.45 deep"),
         real("fibreFixture", "0.3", closed(0, 1), fix,
-             "how much faster pigment settles on fibres than between them: eta times (1 - fibreFixture (1 - G)), over its mean on the paper",
-             "pigment adsorbs on fibres: 30 % slower in the voids than on them, so a flat wash dries showing the paper (std / mean 0.033)"),
+             "how much faster pigment settles on fibres than between them: the fixture's rate times (1 - fibreFixture (1 - G)), over its mean on the paper",
+             "pigment adsorbs on fibres: 30 % slower in the voids than on them, so a flat wash dries showing the paper (std / mean 0.03-0.04, docs/look.md)"),
         boolean("boundaryTrimming", "false", fix, "MoXi's boundary trimming: bare paper where rho_trim + trimScale (G + trimBias) < 0"),
         real("trimScale", "0.02", closed(0, 10), fix, "trimming: how much the grain moves the trimmed edge (MoXi rscale)",
              "sites that never held more than about 0.01 water are trimmed"),

@@ -33,6 +33,7 @@ struct InkParams {
     // Evaporation
     float epsilon_s = 0;   ///< surface evaporation per step from each wet site
     float epsilon_b = 0;   ///< more per step where a site's sides face dry paper
+    float edge_band = 1;   ///< the width (a Gaussian's sigma, sites) of the band epsilon_b acts on (edge_band.h)
     float epsilon_relief = 0;  ///< how much the relief varies epsilon_s: x (1 + epsilon_relief (2 relief - 1))
     // Pigment advection (thesis eq. 14-15, MoXi hindrance)
     float pf_back_distribution = 0;

@@ -4,6 +4,7 @@
 #include "sim/step/fast/kernels.h"
 #include "sim/plane_sums.h"
 #include "sim/site_params.h"
+#include "sim/step/edge_band.h"
 #include "sim/step/transport.h"
 
 #include <cstdio>
@@ -19,6 +20,12 @@ void Scratch::need_lattice(int width, int height)
     if (f[0].empty())
         for (auto& fi : f)
             fi.reset(width, height);
+}
+
+void Scratch::need_dry_share(int width, int height)
+{
+    if (dry_share.empty())
+        dry_share.reset(width, height);
 }
 
 void Scratch::need_pigment(int width, int height, Channels channels)
@@ -217,6 +224,11 @@ void Simulation::step()
     else
         for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::seep(st, p, velocity, impose, tile, books); });
     m_pending_velocity.reset();
+    // The dry paper around each site, from the rho the flow phases start from (both
+    // paths: seep left it in st.rho), for the boundary's evaporation (edge_band.h).
+    m_scratch.need_dry_share(st.width(), st.height());
+    const EdgeBandKernel band = edge_band_kernel(p.edge_band);
+    for_tiles(m_active, [&](Tile tile, TileBooks&) { edge_band(st, st.rho, band, m_scratch.dry_share, tile); });
     if (m_reference)
         reference_phases();
     else
@@ -252,7 +264,7 @@ void Simulation::reference_phases()
     m_scratch.transport.need(st.width(), st.height());
     for_tiles(m_active, [&](Tile tile, TileBooks&) { stream(st, p, m_scratch, tile); });
     std::swap(st.f, m_scratch.f);
-    for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, tile, books); });
+    for_tiles(m_active, [&](Tile tile, TileBooks& books) { macroscopic(st, p, m_scratch.dry_share, tile, books); });
     check_divergence();
     transport();
 }
@@ -300,14 +312,16 @@ void Simulation::stream_in_place()
     if (st.periodic) {  // links wrap around into rows already updated: all links first
         for_tiles(m_active, [&](Tile tile, TileBooks&) { fast::stream_links(st, flux, tile); });
         for_tiles(m_active,
-                  [&](Tile tile, TileBooks& books) { fast::macroscopic(st, lattice, st.rho_prev, p, tile, books); });
+                  [&](Tile tile, TileBooks& books) {
+                      fast::macroscopic(st, lattice, st.rho_prev, p, m_scratch.dry_share, tile, books);
+                  });
     } else {
         parallel_for_index(m_rows.size(), [&](size_t r) {
-            fast::stream_band(st, flux, p, lattice, st.rho_prev, m_rows[r], m_books.data());
+            fast::stream_band(st, flux, p, lattice, st.rho_prev, m_scratch.dry_share, m_rows[r], m_books.data());
         });
         // The last rows, once the tile row below has streamed.
         for_tiles(m_active, [&](Tile tile, TileBooks& books) {
-            fast::macroscopic(st, lattice, st.rho_prev, p, fast::last_row(tile), books);
+            fast::macroscopic(st, lattice, st.rho_prev, p, m_scratch.dry_share, fast::last_row(tile), books);
         });
     }
     fast::rename_streamed_planes(st);
@@ -362,7 +376,8 @@ size_t Simulation::bytes_per_site(Channels channels)
     // water and the pigment shares (transport.h).
     const size_t pigment = channels.count() * sizeof(float);
     const size_t transport = (std::tuple_size_v<LinkFlux> + 1) * sizeof(float);
-    return State::bytes_per_site(channels) + pigment + transport;
+    const size_t dry_share = sizeof(float);  // (edge_band.h)
+    return State::bytes_per_site(channels) + pigment + transport + dry_share;
 }
 
 }  // namespace inkplay::sim

@@ -306,6 +306,6 @@ def test_blenders_cryptomatte_and_depth_are_decoded_and_used(blender_shot, tmp):
         rc, _, err = run(blender_shot / "shot.#.exr", "-o", tmp / (name + ".#.exr"), "--frames", "2",
                          "--set", "stepsPerFrame=250", *extra, *FLOAT)
         assert rc == 0, err
-    ring = grow(inside, 16) & far & (index == 0)  # the background around the sphere
-    grown = lambda f: ((channel(tmp / f, "A") > 0.05) & ring).sum()
+    ring = grow(inside, 32) & far & (index == 0)  # the background around the sphere
+    grown = lambda f: ((channel(tmp / f, "A") > 0.05) & ring).sum()  # (32 px: neither fills it)
     assert grown("wet.0002.exr") > 1.2 * grown("plain.0002.exr") + 50, (grown("wet.0002.exr"), grown("plain.0002.exr"))

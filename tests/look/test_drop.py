@@ -13,11 +13,16 @@ def test_a_drop_spreads_with_feathery_fronts_a_dark_rim_and_the_paper_in_it(tmp)
     assert water.max() == 0, "still wet after %d steps" % DRY_BY
     assert s["area"] > 1.3 * covered  # it spread visibly
     assert s["boundary_dimension"] >= 1.15  # feathery fronts
-    # The rim: conserved pigment (docs/model.md "Conservative transport") gives a rim
-    # about as dark as the inside (0.97 here), no longer the black crust that made
-    # pigment; docs/look.md's 1.15 band is not reached yet.
-    assert s["edge_darkening"] >= 0.9
-    assert s["crust"] <= 0.005  # no near-black outline
+    # The rim: a band darker than the inside (docs/look.md 1.15-1.6), made by the flow
+    # that evaporation over the edge's band draws out (docs/model.md "Evaporation"),
+    # with no near-black crust and no one-site line drawn round it...
+    assert 1.15 <= s["edge_darkening"] <= 1.6
+    assert s["crust"] <= 0.005
+    assert s["outline"] <= 1.1
+    # ...in the ink's own hue
+    hue = look_stats.band_hue_angle(look_stats.read_over_white(str(tmp / "drop.0001.exr"))[0], D)
+    print("band hue against the core's: %.2f degrees" % hue)
+    assert hue <= 3.0
     assert s["texture"] >= 0.04  # the paper shows in the dried pigment
 
 
@@ -31,8 +36,9 @@ def test_any_shape_and_colour_reads_as_ink(tmp):
         # (a square's straight sides put its fronts at the foot of the band: over the
         # paper seeds 1-4 the thesis ink's 1.11-1.19, the default dyes' 1.11-1.18)
         assert s["boundary_dimension"] >= (1.13 if shape == "square" else 1.15), name
-        assert s["edge_darkening"] >= 0.9, name  # (see above)
+        assert 1.15 <= s["edge_darkening"] <= 1.6, name  # (see above)
         assert s["crust"] <= 0.005, name
+        assert s["outline"] <= 1.1, name
         assert s["texture"] >= 0.04, name
 
 

@@ -21,10 +21,11 @@ def test_xuan_spreads_further_and_more_feathery_than_hot_press(tmp):
     assert xuan["area"] >= 1.2 * hot["area"]
     assert xuan["boundary_dimension"] >= hot["boundary_dimension"] + 0.05
     for paper, s in stats.items():
-        # (test_drop.py: the band is not reached yet; the sized papers' rims are lighter
-        # than their insides, 0.77 cold-press and 0.69 hot-press: the light fringe)
-        assert s["edge_darkening"] >= 0.65, paper
-        assert s["crust"] <= 0.01, paper  # (xuan's long feathers: 0.8 %, docs/look.md asks 0.5)
+        # (the xuan papers darken a band, 1.34 and 1.22; the cotton papers' rims are
+        # lighter than their insides, 0.83 cold-press and 0.74 hot-press: their fronts
+        # recede as they dry, docs/look.md)
+        assert s["edge_darkening"] >= (1.15 if "xuan" in paper else 0.65), paper
+        assert s["crust"] <= 0.01, paper  # (xuan's long feathers: 0.7 %, docs/look.md asks 0.5)
         assert s["texture"] >= 0.04, paper
 
 
@@ -62,18 +63,13 @@ def test_a_flat_wash_dried_shows_its_paper_and_blank_stays_flat(tmp):
         assert abs(edges / D[8:-8, 8:-8].mean() - 1) < 0.02, paper
 
 
-@pytest.mark.parametrize("paper", [
-    pytest.param("xuan", marks=pytest.mark.xfail(strict=True, reason="a one-site dark outline: 1.23 (docs/look.md)")),
-    pytest.param("sized-xuan", marks=pytest.mark.xfail(strict=True, reason="a one-site dark outline: 1.14")),
-    "cold-press",
-    "hot-press",
-])
+@pytest.mark.parametrize("paper", ["xuan", "sized-xuan", "cold-press", "hot-press"])
 def test_a_dried_drop_has_no_dark_line_round_it(tmp, paper):
     """The crust's softer form, seen at 400 % on the demo: where the outermost site of a
     stain is darker than the three sites inside it, the stain reads as drawn round with a
-    dark line, even when no site is near-black. docs/look.md asks at most 1.1; on the xuan
-    papers the tips of the feathers dry darker (evaporation at three dry sides leaves
-    their pigment there): an expected failure until a mechanism spreads it into a band."""
+    dark line, even when no site is near-black. docs/look.md asks at most 1.1: the
+    boundary's evaporation acts over a band (edgeBand), so what it draws to the edge
+    darkens a band, not the outermost site."""
     drop(tmp / "drop.tif", WASH)
     D, _ = dried(tmp, paper, tmp / "drop.tif", "paper=" + paper)
     s = look_stats.stain_stats(D)

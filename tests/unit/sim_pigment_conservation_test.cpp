@@ -61,13 +61,15 @@ struct Run {
     bool reference;
     int threads, tile_w, tile_h;
     int pigments;  ///< 0: the default ink (C, M, Y, glue, alpha); else a palette's
+    bool periodic = false;  ///< the canvas wraps around, and the strokes lie across its corner
 };
 
 std::string name(const Run& r)
 {
     return std::string(r.reference ? "plain" : "fast") + ", " + std::to_string(r.threads) + " threads, tiles "
            + std::to_string(r.tile_w) + "x" + std::to_string(r.tile_h) + ", "
-           + (r.pigments ? std::to_string(r.pigments) + " pigments" : std::string("the default ink"));
+           + (r.pigments ? std::to_string(r.pigments) + " pigments" : std::string("the default ink"))
+           + (r.periodic ? ", periodic" : "");
 }
 
 /// Two strokes (the second on the wet first) and 300 steps on the default paper; every
@@ -84,6 +86,7 @@ void check_conserved(const Run& r)
     sim.set_reference_path(r.reference);
     sim.set_tiling(r.tile_w, r.tile_h);
     textured_paper(sim);
+    sim.mutable_state().periodic = r.periodic;
     const int nc = channels.count();
     std::vector<double> before(nc);
     for (int c = 0; c < nc; ++c)
@@ -92,7 +95,10 @@ void check_conserved(const Run& r)
     for (int step = 0; step < 300; ++step) {
         std::vector<double> added(nc, 0.0);
         if (step == 0 || step == 60) {
-            const sim::Stamp stamp = disc_stamp_with(channels, w, h, step ? 52.f : 38.f, step ? 40.f : 33.f, 14, 2.f);
+            // (on a periodic canvas, at its corner: the ink flows across every wrapped edge)
+            const float cx = r.periodic ? (step ? 15.f : 6.f) : (step ? 52.f : 38.f);
+            const float cy = r.periodic ? (step ? 12.f : 5.f) : (step ? 40.f : 33.f);
+            const sim::Stamp stamp = disc_stamp_with(channels, w, h, cx, cy, 14, 2.f);
             sim.deposit(stamp);
             for (int c = 0; c < nc; ++c)
                 added[c] = deposited(stamp, c);
@@ -123,6 +129,10 @@ TEST_CASE("every_constituent_is_conserved_step_by_step")
     check_conserved({false, 2, 16, 16, 0});
     check_conserved({false, 2, 7, 5, 0});
     check_conserved({true, 2, 7, 5, 0});
+    // a wrapping canvas: the links across its edges, whose donors' shares the tiles on
+    // both sides work out (transport.cpp's tile_shares)
+    check_conserved({false, 2, sim::Simulation::kTileWidth, sim::Simulation::kTileHeight, 0, true});
+    check_conserved({true, 2, 16, 16, 0, true});
     for (int pigments : {1, 3, 6}) {
         check_conserved({false, 2, sim::Simulation::kTileWidth, sim::Simulation::kTileHeight, pigments});
         check_conserved({true, 2, 16, 16, pigments});

@@ -6,7 +6,7 @@
 
 namespace inkplay::sim {
 
-void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books)
+void macroscopic(State& st, const InkParams& p, const Plane& dry_share, Tile tile, TileBooks& books)
 {
     for (int y = tile.y0; y < tile.y1; ++y) {
         double surface = 0.0, boundary = 0.0;
@@ -25,7 +25,7 @@ void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books)
             if (!books.divergence.found && !(rho >= kNegativeDensityTolerance && speed <= kDivergedLatticeSpeed))
                 books.divergence = {true, x, y, rho, speed};
             float evaporated = 0.f;
-            const float exposed = site_exposure(st, st.rho_prev, x, y);
+            const float exposed = dry_share.row(y)[x];
             const float epsilon_b = at_site(site_row(p.epsilon_b_at, y), p.epsilon_b, x);
             const float rate = evaporation_rate(at_site(site_row(p.epsilon_s_at, y), p.epsilon_s, x), epsilon_b,
                                                 p.epsilon_relief, exposed, st.relief.row(y)[x]);

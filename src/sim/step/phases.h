@@ -31,7 +31,9 @@ struct Scratch {
     std::array<Plane, d2q9::q> f;
     std::vector<Plane> pf;
     TransportScratch transport;  ///< the links' water (streaming writes it) and the pigment shares
+    Plane dry_share;             ///< the dry paper around each site, for epsilon_b (edge_band.h)
     void need_lattice(int width, int height);                    ///< allocates f, once
+    void need_dry_share(int width, int height);                  ///< allocates dry_share, once
     void need_pigment(int width, int height, Channels channels);  ///< allocates pf, once
 };
 
@@ -67,9 +69,9 @@ void collide(State& st, const InkParams& p, Tile tile);
 /// link carried into scratch.transport.flux (link_flux.h).
 void stream(const State& st, const InkParams& p, Scratch& scratch, Tile tile);
 /// 6. Macroscopic update from st.f: rho, u, evaporation (surface and boundary, into
-/// st.evaporated), speed clamp. The boundary's exposure reads rho_prev (the rho the
-/// flow phases started from) of the neighbours.
-void macroscopic(State& st, const InkParams& p, Tile tile, TileBooks& books);
+/// st.evaporated), speed clamp; epsilon_b acts on `dry_share`, the share of the dry
+/// paper around each site (edge_band.h).
+void macroscopic(State& st, const InkParams& p, const Plane& dry_share, Tile tile, TileBooks& books);
 /// 7-8. Pigment transport and the fixture: transport.h.
 /// The fraction of the pigment in play at a site that settles this step (MoXi's
 /// procedure, and the pigment of a drying film).
@@ -83,9 +85,10 @@ inline float fixture_rate(float rho_prev, float rho, float glue, float evaporate
     // MoXi's fixture procedure: the fraction of water that left this step...
     const float loss = std::max(rho_prev - rho, 0.f);
     float F = rho_prev > 0.f ? loss / rho_prev : 0.f;
-    // ...settles its pigment, faster in shallow water and with more glue, on fibres...
+    // ...settles its pigment, faster in shallow water and with more glue, at least
+    // eta of it, all of it faster on fibres than between them...
     const float mu_star = clampf(mu + xi * glue, 0.f, 1.f);
-    F = std::max(F * (1.f - smoothstep(0.f, mu_star, rho)), eta * on_fibres);
+    F = std::max(F * (1.f - smoothstep(0.f, mu_star, rho)), eta) * on_fibres;
     // ...and a film that lost more water to the air this step than it kept is drying
     // out: the pigment of the excess settles (the suspended concentration, which
     // rises as water evaporates and leaves its pigment, at most doubles in a step).
@@ -96,12 +99,12 @@ inline float fixture_rate(float rho_prev, float rho, float glue, float evaporate
     return std::min(F, 1.f);
 }
 
-/// The share of MoXi's fixture rate eta at a site of grain G (the share of it fibres
+/// The share of MoXi's fixture rate at a site of grain G (the share of it fibres
 /// cover), on a paper of mean grain `grain_mean`: pigment adsorbs on fibres, so it
 /// settles faster on them than in the voids between them, 1 - fibre_fixture (1 - G),
-/// over that share's mean on the paper, so that eta stays the paper's mean rate (what
-/// MoXi calibrated; less of it would carry more pigment to the rims). Blank paper
-/// (G = 1) settles as MoXi has it.
+/// over that share's mean on the paper, so that the paper's mean rate stays MoXi's
+/// (less of it would carry more pigment to the rims). Blank paper (G = 1) settles as
+/// MoXi has it.
 inline float fibre_settling(float fibre_fixture, float grain, float grain_mean)
 {
     return (1.f - fibre_fixture * (1.f - grain)) / (1.f - fibre_fixture * (1.f - grain_mean));
@@ -126,19 +129,6 @@ inline bool neighbour(const State& st, int x, int y, int dx, int dy, int& nx, in
 /// neighbours) / 20, the D2Q9 weights of the links to them (1/9, 1/36) normalised to
 /// sum to 1. `dry_axial`, `dry_diagonal`: counts (0 .. 4).
 inline float exposure(int dry_axial, int dry_diagonal) { return float(4 * dry_axial + dry_diagonal) * 0.05f; }
-
-/// exposure() of site (x, y) from `rho_start`, the rho the flow phases started
-/// from (outside a closed canvas is a wall, not dry paper).
-inline float site_exposure(const State& st, const Plane& rho_start, int x, int y)
-{
-    int dry_axial = 0, dry_diagonal = 0;
-    for (int i = 1; i < d2q9::q; ++i) {
-        int nx, ny;
-        if (neighbour(st, x, y, d2q9::ex[i], d2q9::ey[i], nx, ny))
-            (i <= 4 ? dry_axial : dry_diagonal) += !(rho_start.row(ny)[nx] > 0.f);
-    }
-    return exposure(dry_axial, dry_diagonal);
-}
 
 /// Water a wet site loses to the air in one step, before the "never below zero"
 /// (docs/model.md, "Evaporation"): epsilon_s from its top, more on the paper's

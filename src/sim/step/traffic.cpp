@@ -18,16 +18,18 @@ std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused, int tile_height)
             // s, rho, deposited mask; the mask in place (s, rho, f, pf only where water
             // seeps; rho_prev is the plane the last step's rho left: no copy)
             phase("seep", 2 * f + mask, mask, 0),
+            // the dry paper around each site: rho (+ the band's rows, in cache); fresh
+            phase("edge band", f, 0, f),
             // the tiles' last rows: blocking's rho, G, A, P, h, glue, collision's f (in
             // place); kappa, pinned fresh
             phase("blocking+collide (tiles' last rows)", (6 * f + q * f) / tile_height, q * f / tile_height,
                   (f + mask) / tile_height),
             // the other rows blocked (rho, G, A, P, h, glue; kappa, pinned fresh) and
             // collided, every row streamed (f, and the last rows' kappa) and updated,
-            // row by row (the relief for evaporation; the neighbours' rho in cache): f
-            // in place; rho (into rho_prev's plane), ux, uy, evaporated fresh
-            // (and the links' water, four planes fresh: link_flux.h)
-            phase("blocking+collide+stream+macroscopic", rest * 6 * f + q * f + f / tile_height + f, q * f,
+            // row by row (the relief and the dry share for evaporation): f in place;
+            // rho (into rho_prev's plane), ux, uy, evaporated fresh (and the links'
+            // water, four planes fresh: link_flux.h)
+            phase("blocking+collide+stream+macroscopic", rest * 6 * f + q * f + f / tile_height + 2 * f, q * f,
                   8 * f + rest * (f + mask)),
             // the tiles' last rows once more: f in place, rho, ux, uy fresh
             phase("macroscopic (tiles' last rows)", q * f / tile_height, q * f / tile_height, 3 * f / tile_height),
@@ -40,14 +42,14 @@ std::vector<PhaseTraffic> step_traffic(Channels ch, bool fused, int tile_height)
     return {
         // s, rho, deposited mask; rho in place, rho_prev fresh (s, f, pf only where water seeps)
         phase("seep", 2 * f + mask, f, f),
+        phase("edge band", f, 0, f),
         // rho (+ neighbour rows), G, A, P, h, glue; kappa and pinned fresh
         phase("blocking", 6 * f, 0, f + mask),
         // rho, f; f in place
         phase("collide", f + q * f, q * f, 0),
         // kappa, f (+ neighbour rows); the other lattice and the links' water fresh
         phase("stream", f + q * f, 0, q * f + 4 * f),
-        // f, rho_prev (+ neighbour rows: the boundary's exposure), relief; f in place
-        // (evaporation); rho, ux, uy, evaporated fresh
+        // f, the dry share, relief; f in place (evaporation); rho, ux, uy, evaporated fresh
         phase("macroscopic", q * f + 2 * f, q * f, 4 * f),
         phase("pigment share", 4 * f + 3 * f, 0, f),
         phase("transport+fixture", 5 * f + 3 * f + nc * f + nc * f + 2 * f, nc * f + 2 * f, nc * f),

@@ -45,26 +45,35 @@ constexpr float diffusion_weight(int k)
 /// every link's weight, D = 1 (4 x 2/3 + 4 x 1/6).
 constexpr float kDiffusionOut = 10.f / 3.f;
 
-/// The pigment that crosses a link into the site: carried by `in`, the net water into
-/// it, times `weighed`, that water times the donor's share (weighed()), times the
-/// donor's concentration; and diffused, `mixing` the link's diffusion (coefficient x
-/// the water on its drier side) times the difference in concentration. The same
-/// products, with the sign turned, at the other site, so what one site loses the
-/// other gains to the bit.
-[[gnu::always_inline]] inline float carried(float in, float weighed, float conc_there, float conc_here, float mixing)
+/// The pigment that crosses link k into the site is carried by `in`, the net water
+/// into it, times the donor's share and the donor's concentration, and diffused,
+/// `mixing` (the link's coefficient x the water on its drier side) times the
+/// difference in concentration:
+///     carried = (in > 0 ? w c_there : w c_here) + mixing (c_there - c_here),
+/// w = in x the donor's share (weighed()). It is linear in the two concentrations,
+///     carried = there_k c_there + here_k c_here,
+///     there_k = (in > 0 ? w : 0) + mixing,   here_k = (in > 0 ? 0 : w) - mixing,
+/// and the weights are the same for every constituent: they are worked out once a
+/// site (link_weights()), and each constituent's amount is then
+///     c_here (water + sum_k here_k) + sum_k there_k c_there_k
+/// (one multiply-add a link). At the partner the same link has the weights with the
+/// sign turned (w and mixing change sign with `in`), so what one site loses the other
+/// gains, to the rounding of the sums.
+struct LinkWeights {
+    float there, here;
+};
+[[gnu::always_inline]] inline LinkWeights link_weights(float in, float weighed, float mixing)
 {
-    const float flow = in > 0.f ? weighed * conc_there : weighed * conc_here;
-    return flow + mixing * (conc_there - conc_here);
+    return {(in > 0.f ? weighed : 0.f) + mixing, (in > 0.f ? 0.f : weighed) - mixing};
 }
 
-/// The water a link carries into the site times the donor's share: the part of
-/// carried() that is the same for every constituent.
+/// The water a link carries into the site times the donor's share.
 [[gnu::always_inline]] inline float weighed(float in, float share_there, float share_here)
 {
     return in > 0.f ? in * share_there : in * share_here;
 }
 
-/// A link's `mixing` (carried()): diffusion acts between wet sites only, in the
+/// A link's `mixing` (link_weights()): diffusion acts between wet sites only, in the
 /// water the drier of them holds.
 [[gnu::always_inline]] inline float mixing(float coefficient, float water_here, float water_there)
 {
@@ -213,65 +222,70 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
     auto rate_row = [&](const Plane* at, const std::vector<float>& shot, int y) {
         return at ? at->row(y) : shot.data() - tile.x0;
     };
-    // per link and site of a row: the net water in, it weighed by the donor's share,
-    // the diffusion's mixing
-    std::vector<float> link_in(size_t(kLinks) * size_t(width)), link_weight(link_in.size()),
-        link_mixing(link_in.size());
+    // per link and site of a row: the weight of the partner's concentration
+    // (link_weights()); per site: the weight of its own, its water plus every link's
+    std::vector<float> link_there(size_t(kLinks) * size_t(width));
+    std::vector<float> keep_row(static_cast<size_t>(width));
+    float* keep = keep_row.data() - tile.x0;
+    auto there_row = [&](int k) { return link_there.data() + size_t(k) * size_t(width) - tile.x0; };
     for (int y = tile.y0; y < tile.y1; ++y) {
         const float* rho = st.rho.row(y);
         const float* rho_prev = st.rho_prev.row(y);
         const float* evaporated = st.evaporated.row(y);
         const float* share = t.share.row(y);
-        // 1. Transport. What every constituent shares, link by link: the net water
-        // in, weighed by the donor's share, and the diffusion's mixing.
-        auto link_row = [&](std::vector<float>& rows, int k) { return rows.data() + size_t(k) * size_t(width) - tile.x0; };
+        // 1. Transport. What every constituent shares: each link's weights, from the
+        // net water in, the donor's share and the diffusion's mixing.
         {
             auto edge = [&](int x) {
+                float here = rho_prev[x] > 0.f ? rho_prev[x] : 0.f;
                 for (int k = 0; k < kLinks; ++k) {
                     const Partner q = partner(st, x, y, k);
                     const float in = net_in(t.flux, x, y, k, q);
                     const float share_there = q.inside ? t.share.row(q.y)[q.x] : 0.f;
                     const float water_there = q.inside ? st.rho_prev.row(q.y)[q.x] : 0.f;
-                    link_row(link_in, k)[x] = in;
-                    link_row(link_weight, k)[x] = weighed(in, share_there, share[x]);
-                    link_row(link_mixing, k)[x] = mixing(coefficient[k], rho_prev[x], water_there);
+                    const LinkWeights w = link_weights(in, weighed(in, share_there, share[x]),
+                                                       mixing(coefficient[k], rho_prev[x], water_there));
+                    there_row(k)[x] = w.there;
+                    here += w.here;
                 }
+                keep[x] = here;
             };
             auto middle = [&](int x0, int x1) {
                 if (x0 >= x1)
                     return;
                 const Inflow in(t.flux, y);
                 const Around shares(t.share, y), water(st.rho_prev, y);
+#pragma GCC ivdep
+                for (int x = x0; x < x1; ++x)
+                    keep[x] = rho_prev[x] > 0.f ? rho_prev[x] : 0.f;
 #pragma GCC unroll 8
                 for (int k = 0; k < kLinks; ++k) {
-                    float* in_k = link_row(link_in, k);
-                    float* weight_k = link_row(link_weight, k);
-                    float* mixing_k = link_row(link_mixing, k);
+                    float* there_k = there_row(k);
                     const float* share_there = shares.at(k);
                     const float* water_there = water.at(k);
 #pragma GCC ivdep
                     for (int x = x0; x < x1; ++x) {
                         const float water_in = in.at(k, x);
-                        in_k[x] = water_in;
-                        weight_k[x] = weighed(water_in, share_there[x], share[x]);
-                        mixing_k[x] = mixing(coefficient[k], rho_prev[x], water_there[x]);
+                        const LinkWeights w = link_weights(water_in, weighed(water_in, share_there[x], share[x]),
+                                                           mixing(coefficient[k], rho_prev[x], water_there[x]));
+                        there_k[x] = w.there;
+                        keep[x] += w.here;
                     }
                 }
             };
             each_site(st, tile, y, edge, middle);
         }
-        // Then each constituent's amount: the site's own, less what left, plus what
-        // arrived, link by link in a fixed order.
+        // Then each constituent's amount: what its own concentration keeps, plus what
+        // each link brings, link by link in a fixed order.
         for (int c = 0; c < nc; ++c) {
             const float* pf = st.pf[c].row(y);
             float* amount = amounts.data() + size_t(c) * size_t(width) - tile.x0;
             auto edge = [&](int x) {
-                float sum = rho_prev[x] > 0.f ? pf[x] * rho_prev[x] : 0.f;
+                float sum = pf[x] * keep[x];
                 for (int k = 0; k < kLinks; ++k) {
                     const Partner q = partner(st, x, y, k);
                     const float conc_there = q.inside ? st.pf[c].row(q.y)[q.x] : 0.f;
-                    sum += carried(link_row(link_in, k)[x], link_row(link_weight, k)[x], conc_there, pf[x],
-                                   link_row(link_mixing, k)[x]);
+                    sum += there_row(k)[x] * conc_there;
                 }
                 amount[x] = sum;
             };
@@ -279,20 +293,15 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
                 if (x0 >= x1)
                     return;
                 const Around conc(st.pf[c], y);
-                const float* in_k[kLinks];
-                const float* weight_k[kLinks];
-                const float* mixing_k[kLinks];
-                for (int k = 0; k < kLinks; ++k) {
-                    in_k[k] = link_row(link_in, k);
-                    weight_k[k] = link_row(link_weight, k);
-                    mixing_k[k] = link_row(link_mixing, k);
-                }
+                const float* there_k[kLinks];
+                for (int k = 0; k < kLinks; ++k)
+                    there_k[k] = there_row(k);
 #pragma GCC ivdep
                 for (int x = x0; x < x1; ++x) {
-                    float sum = rho_prev[x] > 0.f ? pf[x] * rho_prev[x] : 0.f;
+                    float sum = pf[x] * keep[x];
 #pragma GCC unroll 8
                     for (int k = 0; k < kLinks; ++k)
-                        sum += carried(in_k[k][x], weight_k[k][x], conc.at(k)[x], pf[x], mixing_k[k][x]);
+                        sum += there_k[k][x] * conc.at(k)[x];
                     amount[x] = sum;
                 }
             };

@@ -60,14 +60,13 @@ void seep(State& st, const InkParams& p, const std::array<Plane, 2>* velocity, b
           TileBooks& books);
 /// = sim::macroscopic on the distributions f[i] (the streamed lattice wherever it is:
 /// streamed_lattice()), the new rho written to `rho_new`, not to st.rho, which
-/// blocking and collision still read on rows not yet updated, and which is the rho
-/// the flow phases started from that the boundary's exposure reads (the plain phase
-/// reads rho_prev: the same values). The books: the tile's
+/// blocking and collision still read on rows not yet updated; epsilon_b acts on
+/// `dry_share` (edge_band.h). The books: the tile's
 /// first bad site in row-major order whatever order its parts come in, the
 /// evaporation summed per row in ordered_sum's order (stream_link.h; the plain phase
 /// adds site by site: the books may differ in the last bits, the state does not).
-void macroscopic(State& st, const std::array<Plane*, d2q9::q>& f, Plane& rho_new, const InkParams& p, Tile tile,
-                 TileBooks& books);
+void macroscopic(State& st, const std::array<Plane*, d2q9::q>& f, Plane& rho_new, const InkParams& p,
+                 const Plane& dry_share, Tile tile, TileBooks& books);
 
 /// Streaming in place (the values of sim::stream, without its second lattice).
 /// Streaming mixes the two values of each link, f_i(x - e_i) and f_opp(x) (eq. 9),
@@ -93,7 +92,7 @@ void rename_streamed_planes(State& st);
 /// (last_row()). `books` is indexed by tile index. With `block` false, kappa and the
 /// pinning mask are left as they are (the benchmark's plain-LBM case).
 void stream_band(State& st, LinkFlux& flux, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice,
-                 Plane& rho_new, const TileRow& row, TileBooks* books, bool block = true);
+                 Plane& rho_new, const Plane& dry_share, const TileRow& row, TileBooks* books, bool block = true);
 /// The last row of a tile.
 inline Tile last_row(Tile tile) { return {tile.x0, tile.x1, tile.y1 - 1, tile.y1}; }
 }  // namespace inkplay::sim::fast

@@ -23,34 +23,16 @@ struct BlockNotes {
     int evaporates[kBlock];
 };
 
-/// evaporation_rate() of the n sites from x0 of row y, the exposure read from
-/// `rho_start` (the rho the flow phases started from): the rows around it as plain
-/// loads where the 3x3 window is on the canvas, site_exposure() elsewhere.
-[[gnu::always_inline]] inline void evaporation_rates(const State& st, const Plane& rho_start, const InkParams& p,
-                                                     int y, int x0, int n, BlockNotes& notes)
+/// evaporation_rate() of the n sites from x0 of row y, epsilon_b on `dry_share`,
+/// the share of dry paper around each (edge_band.h).
+[[gnu::always_inline]] inline void evaporation_rates(const State& st, const Plane& dry_share, const InkParams& p, int y,
+                                                     int x0, int n, BlockNotes& notes)
 {
     const float* relief = st.relief.row(y) + x0;
-    const int width = st.width(), height = st.height();
     const float epsilon_b = p.epsilon_b;
-    const bool interior_row = !st.periodic && y >= 1 && y <= height - 2;
-    const int a = interior_row ? std::max(x0, 1) : x0 + n, b = interior_row ? std::min(x0 + n, width - 1) : x0 + n;
-    for (int x = x0; x < std::min(a, x0 + n); ++x)
-        notes.sides[x - x0] = site_exposure(st, rho_start, x, y);
-    for (int x = std::max(b, a); x < x0 + n; ++x)
-        notes.sides[x - x0] = site_exposure(st, rho_start, x, y);
-    if (a < b) {
-        const float* up = rho_start.row(y - 1);
-        const float* at = rho_start.row(y);
-        const float* down = rho_start.row(y + 1);
-        float* exposed = notes.sides - x0;
-#pragma GCC ivdep
-        for (int x = a; x < b; ++x) {
-            const int axial = int(!(up[x] > 0.f)) + int(!(down[x] > 0.f)) + int(!(at[x - 1] > 0.f)) + int(!(at[x + 1] > 0.f));
-            const int diagonal = int(!(up[x - 1] > 0.f)) + int(!(up[x + 1] > 0.f)) + int(!(down[x - 1] > 0.f))
-                                 + int(!(down[x + 1] > 0.f));
-            exposed[x] = exposure(axial, diagonal);
-        }
-    }
+    const float* exposed_row = dry_share.row(y) + x0;
+    for (int j = 0; j < n; ++j)
+        notes.sides[j] = exposed_row[j];
     const float* eps_s = site_row(p.epsilon_s_at, y);
     const float* eps_b = site_row(p.epsilon_b_at, y);
     if (eps_s || eps_b) {  // directed (art direction): the same sums with the sites' values
@@ -119,8 +101,8 @@ template <bool Directed, int... I>
 }  // namespace
 
 INKPLAY_VECTOR_CLONES
-void macroscopic(State& st, const std::array<Plane*, d2q9::q>& lattice, Plane& rho_new, const InkParams& p, Tile tile,
-                 TileBooks& books)
+void macroscopic(State& st, const std::array<Plane*, d2q9::q>& lattice, Plane& rho_new, const InkParams& p,
+                 const Plane& dry_share, Tile tile, TileBooks& books)
 {
     BlockNotes notes;
     for (int y = tile.y0; y < tile.y1; ++y) {
@@ -131,7 +113,7 @@ void macroscopic(State& st, const std::array<Plane*, d2q9::q>& lattice, Plane& r
         int water = 0;
         for (int b0 = tile.x0; b0 < tile.x1; b0 += kBlock) {
             const int n = std::min(kBlock, tile.x1 - b0);
-            evaporation_rates(st, st.rho, p, y, b0, n, notes);
+            evaporation_rates(st, dry_share, p, y, b0, n, notes);
             if (const float* scale = site_row(p.speed_scale_at, y))
                 macroscopic_block<true>(f, rho_new.row(y), st.ux.row(y), st.uy.row(y), st.evaporated.row(y), b0, n, p,
                                         notes, water, scale, std::make_integer_sequence<int, d2q9::q>());

@@ -121,7 +121,7 @@ void rename_streamed_planes(State& st)
 }
 
 void stream_band(State& st, LinkFlux& flux, const InkParams& p, const std::array<Plane*, d2q9::q>& lattice,
-                 Plane& rho_new, const TileRow& row, TileBooks* books, bool block)
+                 Plane& rho_new, const Plane& dry_share, const TileRow& row, TileBooks* books, bool block)
 {
     const int y0 = row.tiles[0].y0, y1 = row.tiles[0].y1;
     for (int y = y0; y < y1; ++y) {
@@ -138,7 +138,7 @@ void stream_band(State& st, LinkFlux& flux, const InkParams& p, const std::array
         // of the tiles to its right.
         if (y > y0)
             for (size_t k = 0; k < row.tiles.size(); ++k)
-                fast::macroscopic(st, lattice, rho_new, p, Tile{row.tiles[k].x0, row.tiles[k].x1, y - 1, y},
+                fast::macroscopic(st, lattice, rho_new, p, dry_share, Tile{row.tiles[k].x0, row.tiles[k].x1, y - 1, y},
                                   books[row.index[k]]);
     }
 }
