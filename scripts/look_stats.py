@@ -79,6 +79,32 @@ def read_over_white(path, space="acescg"):
     return over, weights
 
 
+# Linear RGB to CIE XYZ, and each space's white (ACEScg: AP1 primaries, D60; Rec.709: D65).
+TO_XYZ = {
+    "acescg": (
+        (0.6624542, 0.1340042, 0.1561877),
+        (0.2722287, 0.6740818, 0.0536895),
+        (-0.0055746, 0.0040607, 1.0103391),
+    ),
+    "rec709": ((0.4124564, 0.3575761, 0.1804375), (0.2126729, 0.7151522, 0.0721750), (0.0193339, 0.1191920, 0.9503041)),
+}
+
+
+def lab(rgb, space="acescg"):
+    """CIE L*a*b* of linear RGB (..., 3) in `space`, relative to the space's own white
+    (so white paper is L 100, a b 0 in either: a von Kries adaptation in XYZ)."""
+    m = np.array(TO_XYZ[space])
+    xyz = np.asarray(rgb, np.float64) @ m.T / m.sum(1)
+    f = np.where(xyz > (6 / 29) ** 3, np.cbrt(np.maximum(xyz, 0)), xyz / (3 * (6 / 29) ** 2) + 4 / 29)
+    return np.stack([116 * f[..., 1] - 16, 500 * (f[..., 0] - f[..., 1]), 200 * (f[..., 1] - f[..., 2])], -1)
+
+
+def delta_e(rgb, srgb_reference, space="acescg"):
+    """CIE76 colour difference of linear `rgb` in `space` from a display (sRGB) colour."""
+    reference = lab(srgb_to_linear(np.asarray(srgb_reference, np.float64)), "rec709")
+    return np.linalg.norm(lab(rgb, space) - reference, axis=-1)
+
+
 def _shift_min(m, offsets):
     out = m.copy()
     h, w = m.shape

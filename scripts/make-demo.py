@@ -86,7 +86,8 @@ def coloured(alpha, colour):
 
 def make_gallery(folder):
     """dab.tif (a loaded brush dab, a little elongated), stroke_NN.tif (a horizontal
-    stroke, its new coverage a frame), wet_NN.tif (a wash, then a warmer colour
+    stroke, its new coverage a frame), writeon_NN.tif (a line being drawn, the whole
+    line so far a frame), wet_NN.tif (a wash, then a warmer colour
     dropped into it while wet, frame 20) and bloom_NN.exr (a wash, then clear water)."""
     n = 256
     yy, xx = np.mgrid[0:n, 0:n].astype(np.float32)
@@ -100,6 +101,14 @@ def make_gallery(folder):
         now = np.maximum(np.clip(18 - np.sqrt((xx - px) ** 2 + (yy - 80) ** 2) + 0.5, 0, 1), before)
         write_rgba(os.path.join(folder, "stroke_%02d.tif" % k), coloured(np.clip(now - before, 0, 1), (0.30, 0.36, 0.55)))
         before = now
+    # A write-on (README "Write-ons"): a wavy line being drawn, each frame the whole line
+    # so far, as a renderer animates one.
+    drawn = np.zeros((sh, sw), np.float32)
+    for k in range(1, 9):
+        for t in np.linspace((k - 1) / 8, k / 8, 60):
+            cx, cy = 50 + 410 * t, 80 + 38 * math.sin(2 * math.pi * 1.5 * t) * (1 - 0.4 * t)
+            drawn = np.maximum(drawn, np.clip(6.5 - np.sqrt((xx - cx) ** 2 + (yy - cy) ** 2) + 0.5, 0, 1))
+        write_rgba(os.path.join(folder, "writeon_%02d.tif" % k), coloured(drawn, (0.30, 0.40, 0.70)))
     yy, xx = np.mgrid[0:n, 0:n].astype(np.float32)
     wash = np.clip(70 - np.sqrt((xx - 128) ** 2 + (yy - 128) ** 2) + 0.5, 0, 1)
     write_rgba(os.path.join(folder, "wet_01.tif"), coloured(wash, (0.55, 0.62, 0.75)))

@@ -82,7 +82,6 @@ drop rim2 --set epsilonB=0.05
 scripts/preview.sh docs/images/rim.png "$work/rim0.exr" "$work/rim1.exr" "$work/rim2.exr"
 
 pigments
-echo "make-gallery: wrote $(ls docs/images | tr '\n' ' ')"
 
 # A moving shot (README "Moving shots"): the Blender scene of the tests, 24 frames, the
 # sphere crossing, the camera panning 2 px a frame; frame 24 in accumulate (left: every
@@ -93,6 +92,13 @@ last accumulate "$work/shot/shot.#.exr" --set stepsPerFrame=10 --set motionVecto
 last follow "$work/shot/shot.#.exr" --set stepsPerFrame=10 --set motionVectors=blender --set temporal=follow
 scripts/preview.sh docs/images/moving-shot.png "$work/accumulate.exr" "$work/follow.exr"
 
+# A write-on (README "Write-ons"): a line drawn over 8 frames, each frame the whole line
+# so far; left the render's last frame, then follow (each site inked once) and
+# accumulate (every frame deposits again where it covers).
+last writeon-follow $g/writeon_%02d.tif --set temporal=follow --set stepsPerFrame=10 --set simStepExit=60
+last writeon-accumulate $g/writeon_%02d.tif --set stepsPerFrame=10 --set simStepExit=60
+scripts/preview.sh docs/images/write-on.png $g/writeon_08.tif "$work/writeon-follow.exr" "$work/writeon-accumulate.exr"
+
 # Directing the look (README "Directing the look"): one frame of the same scene, its
 # Cryptomatte as Blender wrote it; left at the defaults, right the sphere given much
 # water and the cylinder little (object lines, blended by the Cryptomatte's coverage).
@@ -100,3 +106,5 @@ blender -b -P tests/blender/scene.py -- "$work/still" --frames 1 --size 320x180 
 last plain "$work/still/shot.#.exr" --set stepsPerFrame=400
 last directed "$work/still/shot.#.exr" --set stepsPerFrame=400 --set "object waterAmount=hero_sphere,6,prop_cylinder,0.6"
 scripts/preview.sh docs/images/directed.png "$work/plain.exr" "$work/directed.exr"
+
+echo "make-gallery: wrote $(ls docs/images | tr '\n' ' ')"

@@ -73,7 +73,8 @@ void throw_if_errors(const std::vector<Diagnostic>& errors);
 
 /// Defaults, then `config_file` (if not empty), then each `key=value` of `sets`;
 /// every problem of both in one Error(config); then the `paper` preset fills in what
-/// none of them set, and so do the motion conventions (presets.h). The CLI and the host plugins use it.
+/// none of them set, and so do the motion conventions and the temporal mode (presets.h).
+/// The CLI and the host plugins use it.
 ParamSet resolve_params(const std::string& config_file, const std::vector<std::string>& sets);
 
 }  // namespace inkplay::config

@@ -204,8 +204,11 @@ std::vector<ParamDef> make_table()
         real("lambda", "0.5", Range{0, 10, true, false, "receptivity divides by lambda; published 0.3 .. 1"}, flow,
              "receptivity: a deposit is masked by max(1 - rho/lambda, baseMask)", "mid of the published 0.3 .. 1"),
         real("baseMask", "0.1", closed(0, 1), flow, "receptivity of soaked paper (published 0.1)"),
-        real("waterAmount", "2.5", closed(0, 10), flow, "water a fully opaque input pixel deposits",
-             "more than the fibres hold (pi = 1): the surface keeps a reservoir that feeds the flow, like a loaded brush"),
+        real("waterAmount", "2.5", closed(0, 10), flow,
+             "water a fully opaque input pixel deposits (temporal follow: 0.3 unless set)",
+             "more than the fibres hold (pi = 1): the surface keeps a reservoir that feeds the flow, like a loaded "
+             "brush; follow inks each site once, as a pen draws a line, which keeps a drawn stroke's width and "
+             "colour"),
         real("dryBrushWater", "0", closed(0, 10), flow,
              "dry-brush (Curtis 1997): a brush carrying waterAmount below this touches only the paper's peaks, "
              "of height >= 1 - waterAmount / dryBrushWater (see --aov height); 0: off"),
@@ -239,10 +242,11 @@ std::vector<ParamDef> make_table()
         choice("temporal", "accumulate", {"accumulate", "follow"}, moving,
                "accumulate: one sheet of paper fixed to the screen, every frame stamped on it (thesis); follow: the "
                "paper and its ink carried along the motion vectors between frames"),
-        real("refreshRate", "0.15", closed(0, 1), moving,
-             "follow: on sites a frame covers that the carried paper covered too, the share of the carried ink the "
-             "frame's own replaces each frame (newly covered sites get all of the frame's)",
-             "a lighting change comes through in about 7 frames, while most of the simulated ink stays"),
+        real("refreshRate", "0.45", closed(0, 1), moving,
+             "follow: on sites a frame covers that the carried paper covered too, the share of the carried ink's "
+             "colour the frame's own replaces each frame (newly covered sites get all of the frame's)",
+             "a shadow that moves off a surface leaves it within 4 frames (its density within 10 % of the lit "
+             "surface's, docs/model.md), while the density the simulation made stays"),
         choice("paperFollow", "content", {"content", "camera", "screen"}, moving,
                "follow: the paper moves with the picture's content, with the camera only (the vectors' global "
                "motion), or stays on the screen"),

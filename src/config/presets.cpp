@@ -82,6 +82,22 @@ std::vector<Preset> conventions(const std::string& p, bool reverse)
     };
 }
 
+/// What each way of treating a moving shot sets. Follow lays each site's ink once, where
+/// a frame first covers it, as a pen or a brush drawing along does (a write-on, a moving
+/// object's leading edge): a line of ink the paper takes in where it lands, not the pool
+/// of a loaded brush that accumulate's drops are (waterAmount 2.5). Measured on a stroke
+/// drawn over 8 frames (tests/e2e/test_motion.py): at 2.5 it spreads to over 3 times its
+/// rendered width (to the frame's edges) and dries pale (CIE76 49 from the render's colour), at 0.3 it keeps its
+/// width and dries within 15 of the render's colour.
+std::vector<Preset> temporal_modes()
+{
+    return {
+        {"accumulate", "one sheet fixed to the screen, every frame stamped on it", {}},
+        {"follow", "the paper and its ink carried along the motion; each site inked once, a pen's line",
+         {{"waterAmount", "0.3"}}},
+    };
+}
+
 }  // namespace
 
 const std::vector<PresetFamily>& preset_families()
@@ -90,6 +106,7 @@ const std::vector<PresetFamily>& preset_families()
         {"paper", "Papers (paper, <name>)", papers()},
         {"motionVectors", "Motion vectors (motionVectors, <name>)", conventions("motion", true)},
         {"velocityVectors", "Velocity layers (velocityVectors, <name>)", conventions("velocity", false)},
+        {"temporal", "Moving shots (temporal, <name>)", temporal_modes()},
     };
     return families;
 }

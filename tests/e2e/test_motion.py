@@ -1,12 +1,17 @@
 """Moving shots (temporal follow, docs/model.md "Moving shots"): the paper and its ink
 carried along motion vectors, on synthetic shots with exact vectors and on frames
 Blender itself rendered (tests/blender/scene.py)."""
+import os
 import shutil
+import sys
 
 import numpy as np
 import pytest
 
-from conftest import render_blender, disc, read_image, run, write_image
+from conftest import SOURCE, render_blender, disc, read_image, run, write_image
+
+sys.path.insert(0, os.path.join(SOURCE, "scripts"))
+import look_stats  # noqa: E402
 
 # Vectors in a layer "mv" as the synthetic shots write them: to the previous frame, y down.
 CUSTOM = ["--set", "motionVectors=custom", "--set", "motionLayer=mv", "--set", "motionX=x", "--set", "motionY=y",
@@ -149,7 +154,7 @@ def test_zero_vectors_carry_nothing_so_follow_gives_the_bits_of_accumulate(tmp):
         rgba[..., :3] = 0.3 * (a[..., None] > 0)
         rgba[..., 3] = a
         write_frame(tmp / ("z.%04d.exr" % n), rgba, 0.0, 0.0)
-    common = ["--set", "stepsPerFrame=25", *FLOAT]
+    common = ["--set", "stepsPerFrame=25", "--set", "waterAmount=2.5", *FLOAT]  # (follow's own is 0.3)
     assert run(tmp / "z.#.exr", "-o", tmp / "f.#.exr", *FOLLOW, *common)[0] == 0
     assert run(tmp / "z.#.exr", "-o", tmp / "a.#.exr", *CUSTOM, *common)[0] == 0
     for n in range(1, 5):
@@ -288,30 +293,64 @@ def test_a_blender_shot_in_follow_leaves_no_trail_of_the_sphere(blender_pan, tmp
     assert ink["a"] > 0.3 and ink["f"] < 0.05, ink
 
 
-def test_follow_without_motion_vectors_is_a_write_on_each_site_inked_once(tmp):
+def test_follow_without_motion_vectors_is_a_write_on_that_dries_in_the_renders_colour_and_width(tmp):
     """A stroke being drawn (each frame the whole stroke so far, 8 frames, then frames
-    without input): in follow with motionVectors none, nothing moves and
-    each site takes ink once, so the stroke's oldest quarter dries as dark as its newest;
-    in accumulate every frame deposits again where it covers, and the oldest darkens."""
+    without input, 10 steps a frame): in follow with motionVectors none, nothing moves and
+    each site takes ink once, as a pen's line (follow's waterAmount 0.3), so the stroke
+    dries in the render's colour and width, its oldest quarter like its newest; in
+    accumulate every frame deposits again where it covers, and the oldest darkens."""
     w, h = 160, 48
+    colour = (0.30, 0.40, 0.70)  # the render's, in the TIFF's sRGB
     yy, xx = np.mgrid[0:h, 0:w]
     for n in range(1, 9):
         a = np.clip(6.5 - np.abs(yy - 24), 0, 1) * ((xx >= 20) & (xx < 20 + 15 * n))
         img = np.zeros((h, w, 4), np.float32)
-        img[..., :3] = np.array([0.30, 0.40, 0.70], np.float32) * (a[..., None] > 0)
+        img[..., :3] = np.array(colour, np.float32) * (a[..., None] > 0)
         img[..., 3] = a
         write_image(str(tmp / ("w.%04d.tif" % n)), img)
-    quarters = {}
+    rendered = (np.clip(6.5 - np.abs(yy - 24), 0, 1)[:, 0] >= 0.5).sum()  # 13 rows
+    quarters, colour_error, width = {}, {}, {}
     for mode in ("accumulate", "follow"):
         rc, _, err = run(tmp / "w.#.tif", "-o", tmp / (mode + ".#.exr"), "--set", "temporal=" + mode, "--set",
                          "stepsPerFrame=10", "--set", "simStepExit=60")
         assert rc == 0, err
         if mode == "follow":
             assert "a write-on" in err  # the start-up report says what the mode does
-        px, _ = read_image(str(tmp / (mode + ".0060.exr")))
-        alpha = px[21:28, :, 3]  # the ink's opacity over white, along the stroke's middle rows
-        quarters[mode] = [alpha[:, 20 + 30 * i:50 + 30 * i].mean() for i in range(4)]
-    print(quarters)
+        over, _ = look_stats.read_over_white(str(tmp / (mode + ".0060.exr")))
+        core = look_stats.delta_e(over[21:28, 20:140], colour)  # the stroke's middle rows, in CIE76
+        quarters[mode] = [float(np.median(core[:, 30 * i:30 * i + 30])) for i in range(4)]
+        colour_error[mode] = float(np.median(core))
+        density = 1 - over[..., 1]  # across the stroke, averaged along it: the width at half the middle's
+        across = density[:, 30:130].mean(1)
+        width[mode] = (across >= 0.5 * np.median(density[21:28, 20:140])).sum() / rendered
+    print(quarters, colour_error, width)
     follow, accumulate = quarters["follow"], quarters["accumulate"]
-    assert max(follow) < 1.25 * min(follow)  # (measured: 1.18, the oldest 0.95 of the newest)
-    assert accumulate[0] > 1.3 * accumulate[3]  # (1.64: why a write-on needs follow)
+    assert colour_error["follow"] <= 15  # (measured: 12.6; 48 at accumulate's waterAmount 2.5)
+    assert max(follow) - min(follow) <= 6  # (3.4)
+    assert width["follow"] <= 1.4  # (1.0; more than 3 at 2.5)
+    assert colour_error["accumulate"] > 30 and accumulate[0] > accumulate[3] + 10  # (41; 56 against 38)
+
+
+def test_a_shadow_that_moves_off_a_surface_leaves_it_within_four_frames(tmp):
+    """A still plate (motionVectors none: nothing moves), its left half in shadow (the
+    render's colour x 0.45) for 8 frames, then lit: follow relaxes the ink's colour
+    toward the frame's by refreshRate, so 4 frames after the shadow left, the half it
+    covered reads within 10 % of the lit half's density."""
+    w, h = 96, 64
+    for n in range(1, 13):
+        img = np.zeros((h, w, 4), np.float32)
+        img[12:52, 16:80, :3] = (0.5, 0.55, 0.7)
+        img[12:52, 16:80, 3] = 1
+        if n <= 8:
+            img[12:52, 16:48, :3] *= 0.45
+        write_image(str(tmp / ("s.%04d.tif" % n)), img)
+    rc, _, err = run(tmp / "s.#.tif", "-o", tmp / "o.#.exr", "--set", "temporal=follow")
+    assert rc == 0, err
+
+    def shadowed_over_lit(n):
+        density = look_stats.read_density(str(tmp / ("o.%04d.exr" % n)))
+        return density[20:44, 22:42].mean() / density[20:44, 54:74].mean()
+
+    print([round(shadowed_over_lit(n), 3) for n in range(8, 13)])
+    assert shadowed_over_lit(8) > 1.2  # (measured: 1.29, the shadow in the ink)
+    assert shadowed_over_lit(12) < 1.1  # (1.05; 1.19 at refreshRate 0.15)
