@@ -354,3 +354,40 @@ def test_a_shadow_that_moves_off_a_surface_leaves_it_within_four_frames(tmp):
     print([round(shadowed_over_lit(n), 3) for n in range(8, 13)])
     assert shadowed_over_lit(8) > 1.2  # (measured: 1.29, the shadow in the ink)
     assert shadowed_over_lit(12) < 1.1  # (1.05; 1.19 at refreshRate 0.15)
+
+
+def high_frequency_energy(density, inside):
+    """The energy of the density's detail finer than 7 sites (it less its 7 x 7 mean)."""
+    padded = np.pad(density, 3, mode="edge")
+    c = np.pad(np.cumsum(np.cumsum(padded, 0), 1), ((1, 0), (1, 0)))
+    mean = (c[7:, 7:] - c[:-7, 7:] - c[7:, :-7] + c[:-7, :-7]) / 49
+    return float(((density - mean)[inside] ** 2).sum())
+
+
+@pytest.mark.parametrize("speed", [
+    1.0,
+    pytest.param(0.37, marks=pytest.mark.xfail(strict=True, reason=(
+        "issue 36: the carry is a bilinear pull, which blurs ink by a sub-site shift every frame "
+        "(measured 0.72 of the still shot's detail after 48 frames); a carry that does not diffuse is not built"))),
+])
+def test_a_pan_keeps_the_fine_structure_of_the_ink(tmp, speed):
+    """A disc of ink on a pan of `speed` px a frame for 48 frames, against the same disc
+    standing still: the ink's detail (its density's energy finer than 7 sites, inside the
+    disc) at frame 48 is at least 90 % of the still shot's (issue 36)."""
+    w, h, r = 192, 96, 30
+    yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
+    for name, s in (("pan", speed), ("still", 0.0)):
+        for n in range(1, 49):
+            a = np.clip(r - np.hypot(xx - 80 - s * (n - 1), yy - 48) + 0.5, 0, 1)
+            rgba = np.zeros((h, w, 4), np.float32)
+            rgba[..., :3] = np.array([0.25, 0.3, 0.5], np.float32) * a[..., None]
+            rgba[..., 3] = a
+            write_frame(tmp / ("%s.%04d.exr" % (name, n)), rgba, -s, 0.0)
+        rc, _, err = run(tmp / ("%s.#.exr" % name), "-o", tmp / ("o%s.#.exr" % name), *FOLLOW, "-q")
+        assert rc == 0, err
+    energy = {}
+    for name, s in (("pan", speed), ("still", 0.0)):
+        inside = np.hypot(xx - 80 - s * 47, yy - 48) < r - 4
+        energy[name] = high_frequency_energy(look_stats.read_density(str(tmp / ("o%s.0048.exr" % name))), inside)
+    print(speed, energy["pan"] / energy["still"])
+    assert energy["pan"] >= 0.9 * energy["still"]
