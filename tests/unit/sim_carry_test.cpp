@@ -528,6 +528,44 @@ TEST_CASE("follow_deposits_water_only_where_the_carried_paper_lacks_coverage")
     CHECK(st.carried->coverage.at(20, 4) == 1.f);
 }
 
+TEST_CASE("a_silhouette_the_carry_moved_a_fraction_of_a_site_is_not_inked_again_but_what_comes_into_view_is")
+{
+    // A disc covered last frame, carried 1.5 sites right (its coverage's edge blurred by
+    // the bilinear carry), and this frame's disc, where it went: along one side the
+    // carried coverage reads a little under the frame's alpha. Counted as new paper, that
+    // sliver takes water every frame (a dark line round a moving object).
+    const int w = 48, h = 32;
+    auto deposited = [&](bool moved, bool uncovered) {
+        sim::Simulation sim(w, h, default_params());
+        uniform_paper(sim);
+        sim::State& st = sim.mutable_state();
+        st.carry_along();
+        const sim::Stamp before = disc_stamp(w, h, 20, 16, 8, 1.f);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                st.carried->coverage.at(x, y) = before.conc[4].at(x, y);
+        sim::carry_state(st, translation(w, h, 1.5f, 0.f), sim::CarryRules{});
+        if (!moved) {
+            st.carried->moved_x.fill(0.f);
+            st.carried->moved_y.fill(0.f);
+        }
+        if (uncovered)
+            st.carried->coverage.at(21, 16) = 0.f; // as fresh paper that came into view
+        sim::Stamp stamp = disc_stamp(w, h, 21.5f, 16, 8, 2.f);
+        const image::Plane alpha = stamp.conc[4];
+        sim::follow_deposit(st, stamp, alpha, 0.45f);
+        double water = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                water += stamp.water.at(x, y);
+        return std::pair(water, stamp.water.at(21, 16));
+    };
+    const double sliver = deposited(false, false).first, held = deposited(true, false).first;
+    CHECK(sliver > 5.0);         // (measured: 8.6, 2 % of the disc's water, every frame)
+    CHECK(held < 0.1 * sliver);  // the frame's own edge, not the carry's blur
+    CHECK(deposited(true, true).second == 2.f);  // fresh paper in view takes all the frame's water
+}
+
 TEST_CASE("follow_relaxes_covered_ink_toward_the_frames_colour_by_the_refresh_rate")
 {
     const int w = 8, h = 8;

@@ -138,6 +138,34 @@ void carry_state(State& st, Carry&& carry, const CarryRules& rules)
     carry_paper(st, carry, rules, s, scratch);
 }
 
+namespace {
+
+/// The carried coverage a frame's deposit counts as already inked (follow_deposit): where
+/// the last carry moved the site and brought it some coverage, the most of the 3 x 3
+/// sites around; its own elsewhere (fresh paper, uncovered this frame, has none).
+Plane coverage_held(const Carried& c)
+{
+    const Plane& cover = c.coverage;
+    const int w = cover.width(), h = cover.height();
+    Plane held(w, h, Plane::Uninitialized{});
+    parallel_for_index(size_t(h), [&](size_t yi) {
+        const int y = int(yi);
+        const float *mx = c.moved_x.row(y), *my = c.moved_y.row(y);
+        float* out = held.row(y);
+        for (int x = 0; x < w; ++x) {
+            float most = cover.row(y)[x];
+            if (most > 0.f && (mx[x] != 0.f || my[x] != 0.f))
+                for (int j = std::max(y - 1, 0); j <= std::min(y + 1, h - 1); ++j)
+                    for (int i = std::max(x - 1, 0); i <= std::min(x + 1, w - 1); ++i)
+                        most = std::max(most, cover.row(j)[i]);
+            out[x] = most;
+        }
+    });
+    return held;
+}
+
+} // namespace
+
 void follow_deposit(State& st, Stamp& stamp, const Plane& alpha, float refresh_rate)
 {
     Carried& carried = *st.carried;
@@ -145,13 +173,21 @@ void follow_deposit(State& st, Stamp& stamp, const Plane& alpha, float refresh_r
     const int a_ch = ch.alpha();
     if (a_ch < 0)
         throw Error(ErrorKind::internal, "follow's refresh reads the alpha pigment, which this state does not carry");
+    // Where the carry moved the ink, the coverage it carried is a bilinear sample of the
+    // last frame's: along a moving silhouette it reads a little under the frame's alpha on
+    // one side, a sliver that is not new paper, and inked as new every frame it would draw
+    // a dark line round the object. New coverage there is what the frame covers past the
+    // most the carried coverage holds within a site (its 3 x 3 neighbours); on fresh paper
+    // (what came into view) and where nothing moved (a write-on), past the site's own.
+    const Plane held = coverage_held(carried);
     parallel_for_index(size_t(st.height()), [&](size_t yi) {
         const int y = int(yi);
         const float* a = alpha.row(y);
+        const float* had = held.row(y);
         float* cover = carried.coverage.row(y);
         float* water = stamp.water.row(y);
         for (int x = 0; x < st.width(); ++x) {
-            const float fresh_share = std::max(a[x] - cover[x], 0.f), covered = std::min(a[x], cover[x]);
+            const float fresh_share = std::max(a[x] - had[x], 0.f), covered = std::min(a[x], cover[x]);
             water[x] = a[x] > 0.f ? water[x] * (fresh_share / a[x]) : 0.f;
             const float w = refresh_rate * covered;
             const float frame_alpha = stamp.conc[a_ch].row(y)[x];
