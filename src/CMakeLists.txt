@@ -27,7 +27,7 @@ add_library(inkplay_sim STATIC
   # pigment/: a palette's pigments, Kubelka-Munk, the colour fit, their exchange with the paper
   sim/pigment/pigments.cpp sim/pigment/palette_fit.cpp sim/pigment/pigment_exchange.cpp
   # follow/: moving shots: the carry, the carried paper, the warp
-  sim/follow/carry.cpp sim/follow/carried_paper.cpp sim/follow/warp.cpp)
+  sim/follow/carry.cpp sim/follow/carried_paper.cpp sim/follow/lag.cpp sim/follow/warp.cpp)
 # The kernels are written as selects. Two flags that change no value let the compiler
 # turn them into blends and vectorise: -fno-trapping-math (we never trap on FP
 # exceptions) and -fno-math-errno (sqrt is IEEE-exact either way; only errno differs).

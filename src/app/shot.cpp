@@ -7,6 +7,7 @@
 #include "common/error.h"
 #include "image/pixels.h"
 #include "motion/vectors.h"
+#include "sim/follow/lag.h"
 
 #include <OpenImageIO/strutil.h>
 
@@ -101,8 +102,18 @@ void Shot::deposit(const sim::FramePixels& pixels)
     m_simulation.direct(pixels.site);  // (a copy: the pixels are the caller's)
     if (!m_object_papers.empty())
         sim::blend_papers(m_simulation.mutable_state(), m_object_papers, pixels.papers);
-    if (m_follow)
-        sim::follow_deposit(m_simulation.mutable_state(), stamp, sim::resolve_alpha(pixels, m_rules), m_refresh_rate);
+    if (m_follow) {
+        sim::State& st = m_simulation.mutable_state();
+        image::Plane alpha = sim::resolve_alpha(pixels, m_rules);
+        // (where the state lags the screen, the frame lands where its sites show it)
+        std::vector<image::Plane*> lands = {&stamp.water, &alpha};
+        for (image::Plane& c : stamp.conc)
+            lands.push_back(&c);
+        if (stamp.velocity)
+            lands.insert(lands.end(), {&(*stamp.velocity)[0], &(*stamp.velocity)[1]});
+        sim::screen_to_sites(*st.carried, lands);
+        sim::follow_deposit(st, stamp, alpha, m_refresh_rate);
+    }
     m_simulation.deposit(stamp);
 }
 

@@ -39,29 +39,41 @@ namespace {
 }  // namespace
 
 namespace {
-/// A moving shot's accumulated world map, exactly: each double as its bits in hex.
-std::string world_text(const sim::Affine& world)
+/// A moving shot's accumulated world map and its lag behind the screen, exactly: each
+/// double as its bits in hex (six, then two).
+std::string world_text(const sim::Carried& c)
 {
     std::string out;
-    for (double v : world.m)
+    for (double v : c.world.m)
         out += format("{}{:016x}", out.empty() ? "" : " ", std::bit_cast<std::uint64_t>(v));
+    for (double v : c.lag)
+        out += format(" {:016x}", std::bit_cast<std::uint64_t>(v));
     return out;
 }
 
-std::optional<sim::Affine> parse_world(const std::string& text)
+/// The world map and the lag (0 in a checkpoint written before the lag was kept: its
+/// carries were all bilinear).
+struct CarriedPlace {
+    sim::Affine world;
+    double lag[2] = {0, 0};
+};
+std::optional<CarriedPlace> parse_world(const std::string& text)
 {
     const auto fields = OIIO::Strutil::splitsv(text, " ");
-    if (fields.size() != 6)
+    if (fields.size() != 6 && fields.size() != 8)
         return std::nullopt;
-    sim::Affine world;
-    for (int i = 0; i < 6; ++i) {
+    double values[8] = {};
+    for (size_t i = 0; i < fields.size(); ++i) {
         std::uint64_t bits = 0;
         const auto [end, ec] = std::from_chars(fields[i].data(), fields[i].data() + fields[i].size(), bits, 16);
         if (ec != std::errc() || end != fields[i].data() + fields[i].size())
             return std::nullopt;
-        world.m[i] = std::bit_cast<double>(bits);
+        values[i] = std::bit_cast<double>(bits);
     }
-    return world;
+    CarriedPlace place;
+    std::copy(values, values + 6, place.world.m);
+    place.lag[0] = values[6], place.lag[1] = values[7];
+    return place;
 }
 }  // namespace
 
@@ -100,8 +112,11 @@ std::string state_hash(const sim::State& st)
     sim::for_each_mask(st, [&](const std::string&, const image::MaskPlane& p) { h = plane_hash(p, h); });
     const long long meta[] = {st.step, st.periodic ? 1 : 0, st.channels.pigments};
     h = OIIO::xxhash::XXH64(meta, sizeof meta, h);
-    if (st.carried)
+    if (st.carried) {
         h = OIIO::xxhash::XXH64(st.carried->world.m, sizeof st.carried->world.m, h);
+        if (st.carried->lag[0] != 0 || st.carried->lag[1] != 0)  // (as before the lag was kept, where none)
+            h = OIIO::xxhash::XXH64(st.carried->lag, sizeof st.carried->lag, h);
+    }
     return format("xxh64:{:016x}", h);
 }
 
@@ -132,7 +147,7 @@ void write_checkpoint(const std::string& path, const sim::State& st, const Check
                         {"inkplay:pigments", std::to_string(st.channels.pigments)},
                         {"inkplay:alpha_pigment", st.channels.alpha_pigment ? "1" : "0"},
                         {"inkplay:periodic", st.periodic ? "1" : "0"},
-                        {"inkplay:carried", st.carried ? world_text(st.carried->world) : ""},
+                        {"inkplay:carried", st.carried ? world_text(*st.carried) : ""},
                         {"inkplay:params", info.params},
                         {"inkplay:input", info.input},
                         {"inkplay:state_hash", state_hash(st)}};
@@ -204,11 +219,13 @@ sim::State state_layout(const Metadata& meta)
     sim::State st(spec.width, spec.height, channels);
     st.periodic = spec.get_string_attribute("inkplay:periodic") == "1";
     if (const std::string carried = spec.get_string_attribute("inkplay:carried"); !carried.empty()) {
-        const auto world = parse_world(carried);
-        if (!world)
+        const auto place = parse_world(carried);
+        if (!place)
             invalid(meta.path, "its inkplay:carried is not a world map: '" + carried + "'");
         st.carry_along();
-        st.carried->world = *world;
+        st.carried->world = place->world;
+        st.carried->lag[0] = place->lag[0];
+        st.carried->lag[1] = place->lag[1];
     }
     if (spec.channelindex("under.0") >= 0)  // a palette's dried washes (glazing)
         st.layer_washes();

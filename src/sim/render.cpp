@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "sim/exp_log.h"
+#include "sim/follow/lag.h"
 #include "sim/pigment/kubelka_munk.h"
 #include "sim/pigment/palette_fit.h"
 #include "sim/math.h"
@@ -84,7 +85,9 @@ void render_palette_row(const State& st, const Palette& palette, int y, const In
 
 }  // namespace
 
-Rendered render(const State& st, const InkParams& params)
+namespace {
+
+Rendered render_at_sites(const State& st, const InkParams& params)
 {
     const int width = st.width(), height = st.height();
     const Channels ch = st.channels;
@@ -123,6 +126,8 @@ Rendered render(const State& st, const InkParams& params)
     return out;
 }
 
+}  // namespace
+
 const std::vector<std::string>& aov_names()
 {
     // The first ten are thesis 4.2.3's number keys 0-9.
@@ -132,7 +137,9 @@ const std::vector<std::string>& aov_names()
     return names;
 }
 
-Aov aov(const State& st, const std::string& name, const InkParams* params)
+namespace {
+
+Aov aov_at_sites(const State& st, const std::string& name, const InkParams* params)
 {
     const Channels ch = st.channels;
     // A pigment's channel: its name in a palette (docs/pigments.md), else C, M, Y, P3 ...
@@ -214,6 +221,29 @@ Aov aov(const State& st, const std::string& name, const InkParams* params)
         list += n;
     }
     throw Error(ErrorKind::usage, "unknown AOV '" + name + "' (known: " + list + ")");
+}
+
+}  // namespace
+
+Rendered render(const State& st, const InkParams& params)
+{
+    Rendered out = render_at_sites(st, params);
+    if (st.carried)  // (the state may lag the screen: follow/lag.h)
+        sites_to_screen(*st.carried, {&out.rgba[0], &out.rgba[1], &out.rgba[2], &out.rgba[3]});
+    return out;
+}
+
+Aov aov(const State& st, const std::string& name, const InkParams* params)
+{
+    Aov a = aov_at_sites(st, name, params);
+    if (st.carried && (st.carried->lag[0] != 0 || st.carried->lag[1] != 0))
+        for (const Plane*& plane : a.planes) {  // the maps where the frame shows them
+            auto shown = std::make_shared<Plane>(*plane);
+            sites_to_screen(*st.carried, {shown.get()});
+            a.owned.push_back(shown);
+            plane = shown.get();
+        }
+    return a;
 }
 
 }  // namespace inkplay::sim

@@ -42,9 +42,13 @@ struct Carried {
     /// system for fresh pages (not part of the state: never checkpointed).
     std::vector<Plane> scratch;
     PaperTextures source;      ///< the paper as generated (periodic): grain, alum, pinning, relief
-    /// Screen -> paper coordinates of the world that stands still (the camera's motion
+    /// Site -> paper coordinates of the world that stands still (the camera's motion
     /// accumulated): fresh paper continues the background's.
     Affine world;
+    /// What the state lags the screen by, where carries by a translation moved it by
+    /// whole sites (follow/lag.h): site (x, y) holds the screen's (x, y) + lag, each at
+    /// most half a site. 0 on a still shot and after any carry that is no translation.
+    double lag[2] = {0, 0};
 };
 
 struct State {

@@ -163,15 +163,20 @@ def test_zero_vectors_carry_nothing_so_follow_gives_the_bits_of_accumulate(tmp):
     assert a[..., 3].max() > 0.5
 
 
-def test_follow_gives_the_same_bits_for_any_thread_count_and_in_resumed_chunks(tmp):
-    moving_disc(tmp, frames=6)
+@pytest.mark.parametrize("shot", ["disc", "pan"])  # (a pan of 3.5 px moves the state by whole sites and a lag)
+def test_follow_gives_the_same_bits_for_any_thread_count_and_in_resumed_chunks(tmp, shot):
+    if shot == "disc":
+        moving_disc(tmp, frames=6)
+    else:
+        pan_shot(tmp, frames=6)
+    frames = tmp / (shot + ".#.exr")
     common = ["--set", "stepsPerFrame=12", *FOLLOW, *FLOAT]
-    assert run(tmp / "disc.#.exr", "-o", tmp / "one.#.exr", "--threads", "1", *common)[0] == 0
-    assert run(tmp / "disc.#.exr", "-o", tmp / "two.#.exr", "--threads", "2", *common)[0] == 0
-    rc, _, err = run(tmp / "disc.#.exr", "-o", tmp / "c.#.exr", "--frames", "1-2", "--checkpoint-every", "5", *common)
+    assert run(frames, "-o", tmp / "one.#.exr", "--threads", "1", *common)[0] == 0
+    assert run(frames, "-o", tmp / "two.#.exr", "--threads", "2", *common)[0] == 0
+    rc, _, err = run(frames, "-o", tmp / "c.#.exr", "--frames", "1-2", "--checkpoint-every", "5", *common)
     assert rc == 0, err
     for chunk in ("3-4", "5-6"):  # (each resumed mid-shot: the carry needs the frame before's vectors)
-        rc, _, err = run(tmp / "disc.#.exr", "-o", tmp / "c.#.exr", "--frames", chunk, "--resume",
+        rc, _, err = run(frames, "-o", tmp / "c.#.exr", "--frames", chunk, "--resume",
                          "--checkpoint-every", "5", *common)
         assert rc == 0, err
     for n in range(1, 7):
@@ -367,8 +372,9 @@ def high_frequency_energy(density, inside):
 @pytest.mark.parametrize("speed", [
     1.0,
     pytest.param(0.37, marks=pytest.mark.xfail(strict=True, reason=(
-        "issue 36: the carry is a bilinear pull, which blurs ink by a sub-site shift every frame "
-        "(measured 0.72 of the still shot's detail after 48 frames); a carry that does not diffuse is not built"))),
+        "issue 36: the state moves by whole sites (sim/follow/lag.h) and no blur accumulates, but the frame "
+        "written is sampled from the sites by the lag, bilinear, once: 0.79 of the still shot's detail "
+        "(0.72 with the bilinear carry)"))),
 ])
 def test_a_pan_keeps_the_fine_structure_of_the_ink(tmp, speed):
     """A disc of ink on a pan of `speed` px a frame for 48 frames, against the same disc

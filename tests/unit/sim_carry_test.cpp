@@ -41,6 +41,17 @@ sim::Carry translation(int w, int h, float move_x, float move_y)
     return c;
 }
 
+/// translation() with a slight shear (a fiftieth of a site across the canvas per site):
+/// no longer one translation, so the carry stays a bilinear warp (follow/lag.h).
+sim::Carry sheared(int w, int h, float move_x, float move_y)
+{
+    sim::Carry c = translation(w, h, move_x, move_y);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            c.dx.at(x, y) += 0.002f * float(y - h / 2);
+    return c;
+}
+
 /// A wet, partly settled disc on the default paper, carried along.
 sim::Simulation wet_disc(int w, int h, int steps = 40)
 {
@@ -325,7 +336,7 @@ TEST_CASE("rows_whose_sources_hold_no_water_are_left_unwarped_with_the_bits_of_t
     before.push_back({"ux", st.ux});
     before.push_back({"evaporated", st.evaporated});
     before.push_back({"rho_prev", st.rho_prev});
-    const sim::Carry carry = translation(64, 72, 1.5f, 0.75f);
+    const sim::Carry carry = sheared(64, 72, 1.5f, 0.75f);
     sim::carry_state(st, carry, {});
     const sim::Sampler s(carry.dx, carry.dy, carry.fresh);
     auto carried = [&](const std::string& name) -> const image::Plane& {
@@ -366,7 +377,7 @@ TEST_CASE("rows_that_read_only_zeros_of_a_sparse_plane_are_left_unwarped_with_th
         before.push_back({"px" + std::to_string(k), st.px[size_t(k)]});
     before.push_back({"h", st.h});
     before.push_back({"coverage", st.carried->coverage});
-    const sim::Carry carry = translation(64, 72, -2.25f, 0.75f);
+    const sim::Carry carry = sheared(64, 72, -2.25f, 0.75f);
     sim::carry_state(st, carry, {});
     const sim::Sampler s(carry.dx, carry.dy, carry.fresh);
     for (const auto& [name, plane] : before) {
@@ -447,6 +458,41 @@ TEST_CASE("a_fractional_translation_conserves_water_and_every_pigment")
             m += st.s.at(x, y) + st.rho.at(x, y);
         }
     CHECK(mx / m == doctest::Approx(32 + 5 * 1.37).epsilon(0.01));
+}
+
+TEST_CASE("a_pan_of_a_fraction_of_a_site_moves_the_state_by_whole_sites_and_keeps_the_rest_as_its_lag")
+{
+    const int w = 48, h = 40;
+    sim::Simulation sim = wet_disc(w, h);
+    const sim::State before = sim.state();
+    // 0.37 a frame, three frames: 0 whole sites (lag 0.37), then 1 (lag -0.26), then 0
+    // (lag 0.11); the screen shows the content moved 1.11, the state holds it moved 1.
+    for (int frame = 0; frame < 3; ++frame)
+        sim::carry_state(sim.mutable_state(), translation(w, h, 0.37f, 0.f), sim::CarryRules{});
+    const sim::State& st = sim.state();
+    CHECK(st.carried->lag[0] == doctest::Approx(0.11).epsilon(1e-5));
+    CHECK(st.carried->lag[1] == 0.0);
+    bool exact = true;  // the water and the fixture moved by one site, bit for bit
+    float most_off = 0.f;  // a concentration, to the rounding of amount / water
+    for (int y = 0; y < h; ++y)
+        for (int x = 1; x < w; ++x) {
+            exact &= st.rho.at(x, y) == before.rho.at(x - 1, y) && st.s.at(x, y) == before.s.at(x - 1, y);
+            for (size_t c = 0; c < st.pf.size(); ++c) {
+                exact &= st.px[c].at(x, y) == before.px[c].at(x - 1, y);
+                most_off = std::max(most_off, std::fabs(st.pf[c].at(x, y) - before.pf[c].at(x - 1, y)));
+            }
+        }
+    CHECK(exact);
+    CHECK(most_off < 1e-6f);
+    for (int k = 0; k < int(st.pf.size()); ++k)
+        CHECK(amount(st, k) == doctest::Approx(amount(before, k)).epsilon(1e-6));  // nothing lost, nothing made
+    // Any carry that is no translation takes the lag back into its offsets.
+    sim::Carry zoom = translation(w, h, 0.f, 0.f);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            zoom.dx.at(x, y) = (x - w / 2.f) * -0.01f;
+    sim::carry_state(sim.mutable_state(), zoom, sim::CarryRules{});
+    CHECK(st.carried->lag[0] == 0.0);
 }
 
 TEST_CASE("a_carry_given_its_sampler_moves_the_state_as_one_that_makes_its_own")
@@ -544,7 +590,7 @@ TEST_CASE("a_silhouette_the_carry_moved_a_fraction_of_a_site_is_not_inked_again_
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
                 st.carried->coverage.at(x, y) = before.conc[4].at(x, y);
-        sim::carry_state(st, translation(w, h, 1.5f, 0.f), sim::CarryRules{});
+        sim::carry_state(st, sheared(w, h, 1.5f, 0.f), sim::CarryRules{}); // (bilinear: follow/lag.h)
         if (!moved) {
             st.carried->moved_x.fill(0.f);
             st.carried->moved_y.fill(0.f);

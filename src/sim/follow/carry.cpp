@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "sim/follow/carried_paper.h"
+#include "sim/follow/lag.h"
 #include "sim/follow/warp.h"
 
 #include <algorithm>
@@ -70,13 +71,16 @@ void carry_state(State& st, const Carry& carry, const CarryRules& rules)
 void carry_state(State& st, Carry&& carry, const CarryRules& rules)
 {
     Carried& c = *st.carried;
+    const bool recorded = move_by_whole_sites(c, carry, rules);
     const bool still = is_still(carry);
     std::optional<Sampler> own;
     const bool given = carry.sampler && carry.sampler->width() == st.width() && carry.sampler->height() == st.height();
     if (!still && !given)
         own.emplace(carry.dx, carry.dy, carry.fresh);
-    c.moved_x = std::move(carry.dx);
-    c.moved_y = std::move(carry.dy);
+    if (!recorded) { // (else the motion as the vectors gave it is there already)
+        c.moved_x = std::move(carry.dx);
+        c.moved_y = std::move(carry.dy);
+    }
     if (still)
         return;
     const Sampler& s = own ? *own : *carry.sampler;
