@@ -135,6 +135,17 @@ void Simulation::plan_step()
         m_rows.back().tiles.push_back(m_tiles[t]);
         m_rows.back().index.push_back(t);
     }
+    // The spans: a tile that continues the last one's run to its right widens it.
+    m_spans.clear();
+    int last = -2;
+    for (int t : m_active) {
+        const Tile& tile = m_tiles[t];
+        if (t == last + 1 && t % m_tiles_x != 0)
+            m_spans.back().x1 = tile.x1;
+        else
+            m_spans.push_back(tile);
+        last = t;
+    }
 }
 
 void Simulation::find_active_tiles()
@@ -274,9 +285,10 @@ void Simulation::transport()
     // Two passes: every site's share first, which its neighbours' transport reads.
     State& st = m_state;
     m_scratch.need_pigment(st.width(), st.height(), st.channels);
-    for_tiles(m_active, [&](Tile tile, TileBooks&) { pigment_share(st, m_params, m_scratch.transport, tile); });
-    for_tiles(m_active, [&](Tile tile, TileBooks&) {
-        transport_and_settle(st, m_params, m_scratch.transport, m_scratch.pf, tile);
+    parallel_for_index(m_spans.size(),
+                       [&](size_t i) { pigment_share(st, m_params, m_scratch.transport, m_spans[i]); });
+    parallel_for_index(m_spans.size(), [&](size_t i) {
+        transport_and_settle(st, m_params, m_scratch.transport, m_scratch.pf, m_spans[i]);
     });
     std::swap(st.pf, m_scratch.pf);
 }

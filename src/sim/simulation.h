@@ -118,6 +118,7 @@ private:
     std::vector<std::uint8_t> m_water_now, m_water_before;  ///< per tile, end of the last two steps
     std::vector<int> m_active, m_all;
     std::vector<fast::TileRow> m_rows;        ///< m_active cut into tile rows (stream_band)
+    std::vector<Tile> m_spans;  ///< m_active's runs of adjacent tiles in a tile row, each one Tile (spans())
     int m_last_active = 0;
 };
 

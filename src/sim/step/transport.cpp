@@ -145,6 +145,26 @@ void interior(const State& st, const Tile& tile, int y, int& ix0, int& ix1)
     return rho_prev > 0.f ? share : 0.f;
 }
 
+/// A parameter's row over a tile: art direction's values per site or, where it gives
+/// none, the shot's value at every site, so that a loop reads a row either way. (A
+/// choice between a row and the shot's value a site compiles to AVX-512 loads masked
+/// off a null row: each faults and is suppressed, a microcode assist a site, measured
+/// at half of the share's time.)
+class ParamRow {
+public:
+    ParamRow(const Plane* at, float value, const Tile& tile) : m_at(at), m_x0(tile.x0)
+    {
+        if (!at)
+            m_shot.assign(size_t(tile.x1 - tile.x0), value);
+    }
+    const float* row(int y) const { return m_at ? m_at->row(y) : m_shot.data() - m_x0; }
+
+private:
+    const Plane* m_at;
+    int m_x0;
+    std::vector<float> m_shot;
+};
+
 template <typename Edge, typename Middle>
 [[gnu::always_inline]] inline void each_site(const State& st, const Tile& tile, int y, Edge&& edge, Middle&& middle)
 {
@@ -162,19 +182,19 @@ template <typename Edge, typename Middle>
 INKPLAY_VECTOR_CLONES
 void pigment_share(const State& st, const InkParams& p, TransportScratch& t, Tile tile)
 {
+    const ParamRow gamma_rows(p.gamma_at, p.gamma, tile), varsigma_rows(p.varsigma_at, p.varsigma, tile);
     for (int y = tile.y0; y < tile.y1; ++y) {
         const float* rho_prev = st.rho_prev.row(y);
         const float* ux = st.ux.row(y);
         const float* uy = st.uy.row(y);
-        const float* gamma_at = site_row(p.gamma_at, y);  // (art direction)
-        const float* varsigma_at = site_row(p.varsigma_at, y);
+        const float* gamma = gamma_rows.row(y);
+        const float* varsigma = varsigma_rows.row(y);
         float* share = t.share.row(y);
         auto edge = [&](int x) {
             float out = 0.f;
             for (int k = 0; k < kLinks; ++k)
                 out += std::max(-net_in(t.flux, x, y, k, partner(st, x, y, k)), 0.f);
-            share[x] = share_of(rho_prev[x], out, ux[x], uy[x], at_site(gamma_at, p.gamma, x),
-                                at_site(varsigma_at, p.varsigma, x), p.pigment_diffusion);
+            share[x] = share_of(rho_prev[x], out, ux[x], uy[x], gamma[x], varsigma[x], p.pigment_diffusion);
         };
         auto middle = [&](int x0, int x1) {
             if (x0 >= x1)
@@ -186,8 +206,7 @@ void pigment_share(const State& st, const InkParams& p, TransportScratch& t, Til
 #pragma GCC unroll 8
                 for (int k = 0; k < kLinks; ++k)
                     out += std::max(-in.at(k, x), 0.f);
-                share[x] = share_of(rho_prev[x], out, ux[x], uy[x], at_site(gamma_at, p.gamma, x),
-                                    at_site(varsigma_at, p.varsigma, x), p.pigment_diffusion);
+                share[x] = share_of(rho_prev[x], out, ux[x], uy[x], gamma[x], varsigma[x], p.pigment_diffusion);
             }
         };
         each_site(st, tile, y, edge, middle);
@@ -215,13 +234,7 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
     rates_row.resize(size_t(width));
     fixed_row.resize(size_t(width));
     touched_row.resize(size_t(width));
-    // The fixture's rates a row, as art direction gives them per site or, where it does
-    // not, the shot's value at every site: the rate loop then reads a row either way
-    // (no branch a site: it vectorises).
-    const std::vector<float> mu_row(size_t(width), p.mu), xi_row(size_t(width), p.xi), eta_row(size_t(width), p.eta);
-    auto rate_row = [&](const Plane* at, const std::vector<float>& shot, int y) {
-        return at ? at->row(y) : shot.data() - tile.x0;
-    };
+    const ParamRow mu_rows(p.mu_at, p.mu, tile), xi_rows(p.xi_at, p.xi, tile), eta_rows(p.eta_at, p.eta, tile);
     // per link and site of a row: the weight of the partner's concentration
     // (link_weights()); per site: the weight of its own, its water plus every link's
     std::vector<float> link_there(size_t(kLinks) * size_t(width));
@@ -311,9 +324,9 @@ void transport_and_settle(State& st, const InkParams& p, const TransportScratch&
         // loop of its own (they vectorise), then a palette's exchange.
         float* h = st.h.row(y);
         float* trim = st.rho_trim.row(y);
-        const float* mu = rate_row(p.mu_at, mu_row, y);
-        const float* xi = rate_row(p.xi_at, xi_row, y);
-        const float* eta = rate_row(p.eta_at, eta_row, y);
+        const float* mu = mu_rows.row(y);
+        const float* xi = xi_rows.row(y);
+        const float* eta = eta_rows.row(y);
         const float* grain = st.grain.row(y);
         float* rate = rates_row.data() - tile.x0;
         float* fixed = fixed_row.data() - tile.x0;
