@@ -5,7 +5,7 @@ target_include_directories(inkplay_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # image/: planes of pixels, the parallel loop over them, pixel operations. Standard
 # library and TBB only: what sim/, color/, io/ and the hosts share.
-add_library(inkplay_image STATIC image/plane.cpp image/parallel.cpp image/pixels.cpp)
+add_library(inkplay_image STATIC image/plane.cpp image/parallel.cpp image/pixels.cpp image/subsite_shift.cpp)
 target_link_libraries(inkplay_image PUBLIC inkplay_common TBB::tbb)
 # The ThreadSanitizer stage runs the loops on std::threads (image/parallel.h).
 option(INKPLAY_STD_THREADS "run the parallel loops on std::threads instead of TBB (for ThreadSanitizer)" OFF)

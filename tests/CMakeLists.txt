@@ -12,7 +12,7 @@ add_executable(inkplay-sim-unit
   unit/sim_conservation_test.cpp unit/sim_pigment_conservation_test.cpp unit/sim_flow_test.cpp unit/sim_effects_test.cpp unit/sim_edge_band_test.cpp unit/sim_determinism_test.cpp
   unit/sim_tiles_test.cpp unit/sim_fast_path_test.cpp unit/sim_render_test.cpp unit/sim_stamp_test.cpp
   unit/sim_paper_test.cpp unit/sim_carry_test.cpp unit/sim_carried_paper_test.cpp unit/pigment_optics_test.cpp
-  unit/plane_test.cpp)
+  unit/plane_test.cpp unit/subsite_shift_test.cpp)
 add_executable(inkplay-unit
   unit/main.cpp
   unit/thumbnail_test.cpp unit/config_test.cpp unit/color_test.cpp unit/sequence_test.cpp unit/frame_io_test.cpp

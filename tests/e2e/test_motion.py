@@ -371,10 +371,10 @@ def high_frequency_energy(density, inside):
 
 @pytest.mark.parametrize("speed", [
     1.0,
-    pytest.param(0.37, marks=pytest.mark.xfail(strict=True, reason=(
-        "issue 36: the state moves by whole sites (sim/follow/lag.h) and no blur accumulates, but the frame "
-        "written is sampled from the sites by the lag, bilinear, once: 0.79 of the still shot's detail "
-        "(0.72 with the bilinear carry)"))),
+    0.37,  # (measured: 0.91; 0.79 with a bilinear sampling by the lag, 0.72 with the bilinear carry)
+    pytest.param(0.5, marks=pytest.mark.xfail(strict=True, reason=(
+        "a lag of half a site, the worst case: the frame written is sampled halfway between the sites, where "
+        "every interpolating kernel takes the Nyquist frequency (0.82)"))),
 ])
 def test_a_pan_keeps_the_fine_structure_of_the_ink(tmp, speed):
     """A disc of ink on a pan of `speed` px a frame for 48 frames, against the same disc

@@ -1,6 +1,6 @@
 #include "sim/follow/lag.h"
 
-#include "sim/follow/warp.h"
+#include "image/subsite_shift.h"
 
 #include <algorithm>
 #include <cmath>
@@ -50,28 +50,6 @@ Range motion_range(const Carry& carry)
     return all;
 }
 
-/// Each plane sampled at its sites moved by (dx, dy), bilinear.
-void shift_planes(const std::vector<Plane*>& planes, double dx, double dy)
-{
-    if ((dx == 0 && dy == 0) || planes.empty())
-        return;
-    const int w = planes[0]->width(), h = planes[0]->height();
-    Plane fx(w, h), fy(w, h);
-    fx.fill(float(dx));
-    fy.fill(float(dy));
-    const Sampler s(fx, fy, MaskPlane());
-    std::vector<Plane> results;
-    results.reserve(planes.size());
-    std::vector<WarpJob> jobs;
-    for (Plane* p : planes) {
-        results.emplace_back(w, h, Plane::Uninitialized{});
-        jobs.push_back({p, &results.back()});
-    }
-    warp(jobs, s);
-    for (size_t i = 0; i < planes.size(); ++i)
-        std::swap(*planes[i], results[i]);
-}
-
 } // namespace
 
 bool move_by_whole_sites(Carried& carried, Carry& carry, const CarryRules& rules)
@@ -118,12 +96,12 @@ bool move_by_whole_sites(Carried& carried, Carry& carry, const CarryRules& rules
 
 void screen_to_sites(const Carried& carried, const std::vector<Plane*>& planes)
 {
-    shift_planes(planes, carried.lag[0], carried.lag[1]);
+    image::shift_by_fraction(planes, carried.lag[0], carried.lag[1]);
 }
 
 void sites_to_screen(const Carried& carried, const std::vector<Plane*>& planes)
 {
-    shift_planes(planes, -carried.lag[0], -carried.lag[1]);
+    image::shift_by_fraction(planes, -carried.lag[0], -carried.lag[1]);
 }
 
 } // namespace inkplay::sim

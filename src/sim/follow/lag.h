@@ -32,8 +32,8 @@ bool move_by_whole_sites(Carried& carried, Carry& carry, const CarryRules& rules
 inline constexpr float kSameMotion = 1e-3f;
 
 /// Each plane (the canvas' size) sampled at the sites' screen positions: what the
-/// screen shows at (x, y) + lag, bilinear, the edge's value half a site past it. A lag
-/// of 0 changes nothing.
+/// screen shows at (x, y) + lag (image/subsite_shift.h: a limited Catmull-Rom, the
+/// edge's value past it). A lag of 0 changes nothing.
 void screen_to_sites(const Carried& carried, const std::vector<Plane*>& planes);
 /// The reverse: each plane (the state's sites) sampled at the screen's pixels.
 void sites_to_screen(const Carried& carried, const std::vector<Plane*>& planes);
