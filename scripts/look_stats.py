@@ -135,6 +135,13 @@ def boundary(mask):
     return mask & ~_shift_min(mask, CROSS)
 
 
+def box_mean(x, size=7):
+    """The mean of each pixel's size x size box (the edge's values past the edge)."""
+    r = size // 2
+    c = np.pad(np.cumsum(np.cumsum(np.pad(x, r, mode="edge"), 0), 1), ((1, 0), (1, 0)))
+    return (c[size:, size:] - c[:-size, size:] - c[size:, :-size] + c[:-size, :-size]) / size**2
+
+
 def box_count_dimension(edge, sizes=(2, 4, 8, 16, 32)):
     """Minus the slope of log N(s) against log s, N the boxes of side s holding edge."""
     counts = []

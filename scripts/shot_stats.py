@@ -50,12 +50,6 @@ def read_channels(path, names):
     return px[..., [have.index(n) for n in names]].astype(np.float64)
 
 
-def box_mean(x, size=7):
-    r = size // 2
-    c = np.pad(np.cumsum(np.cumsum(np.pad(x, r, mode="edge"), 0), 1), ((1, 0), (1, 0)))
-    return (c[size:, size:] - c[:-size, size:] - c[size:, :-size] + c[:-size, :-size]) / size**2
-
-
 def shot_stats(render, ink, first, last, index, combined, vector):
     sums = {k: [] for k in ("structure", "band", "boundary_dimension", "crust", "flicker")}
     before = None
@@ -78,7 +72,7 @@ def shot_stats(render, ink, first, last, index, combined, vector):
             if interior.sum() < 30:
                 continue
             added = inked - rendered
-            sums["structure"].append(np.std((added - box_mean(added))[inner]) / inked[inner].mean())
+            sums["structure"].append(np.std((added - look_stats.box_mean(added))[inner]) / inked[inner].mean())
             band = region & ~look_stats.erode(region, 3)
             sums["band"].append((inked[band].mean() / inked[interior].mean())
                                 / (rendered[band].mean() / rendered[interior].mean()))

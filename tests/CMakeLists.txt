@@ -11,7 +11,7 @@ add_executable(inkplay-sim-unit
   unit/main.cpp
   unit/sim_conservation_test.cpp unit/sim_pigment_conservation_test.cpp unit/sim_flow_test.cpp unit/sim_effects_test.cpp unit/sim_edge_band_test.cpp unit/sim_determinism_test.cpp
   unit/sim_tiles_test.cpp unit/sim_fast_path_test.cpp unit/sim_render_test.cpp unit/sim_stamp_test.cpp
-  unit/sim_paper_test.cpp unit/sim_carry_test.cpp unit/sim_carried_paper_test.cpp unit/pigment_optics_test.cpp
+  unit/sim_paper_test.cpp unit/sim_warp_test.cpp unit/sim_carry_test.cpp unit/sim_follow_deposit_test.cpp unit/sim_carried_paper_test.cpp unit/pigment_optics_test.cpp
   unit/plane_test.cpp unit/subsite_shift_test.cpp)
 add_executable(inkplay-unit
   unit/main.cpp

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 namespace inkplay::image {
 
@@ -69,19 +68,25 @@ void along_y(const Plane& in, Plane& out, const Taps& taps, int y)
 
 }  // namespace
 
-void shift_by_fraction(const std::vector<Plane*>& planes, double dx, double dy)
+Plane shifted_by_fraction(const Plane& plane, double dx, double dy)
 {
-    if ((dx == 0 && dy == 0) || planes.empty())
-        return;
-    const int w = planes[0]->width(), h = planes[0]->height();
+    if (dx == 0 && dy == 0)
+        return plane;
+    const int w = plane.width(), h = plane.height();
     const Taps tx = cubic_taps(dx), ty = cubic_taps(dy);
     Plane across(w, h, Plane::Uninitialized{});
     Plane result(w, h, Plane::Uninitialized{});
-    for (Plane* plane : planes) {
-        parallel_for_index(size_t(h), [&](size_t y) { along_x(*plane, across, tx, int(y)); });
-        parallel_for_index(size_t(h), [&](size_t y) { along_y(across, result, ty, int(y)); });
-        std::swap(*plane, result);
-    }
+    parallel_for_index(size_t(h), [&](size_t y) { along_x(plane, across, tx, int(y)); });
+    parallel_for_index(size_t(h), [&](size_t y) { along_y(across, result, ty, int(y)); });
+    return result;
+}
+
+void shift_by_fraction(const std::vector<Plane*>& planes, double dx, double dy)
+{
+    if (dx == 0 && dy == 0)
+        return;
+    for (Plane* plane : planes)
+        *plane = shifted_by_fraction(*plane, dx, dy);
 }
 
 }  // namespace inkplay::image

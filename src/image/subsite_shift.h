@@ -16,7 +16,9 @@
 
 namespace inkplay::image {
 
-/// Each plane (all of one size) replaced by its samples at (x + dx, y + dy).
+/// The plane's samples at (x + dx, y + dy).
+Plane shifted_by_fraction(const Plane& plane, double dx, double dy);
+/// Each plane replaced by its samples at (x + dx, y + dy).
 void shift_by_fraction(const std::vector<Plane*>& planes, double dx, double dy);
 
 }  // namespace inkplay::image

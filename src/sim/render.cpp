@@ -238,8 +238,7 @@ Aov aov(const State& st, const std::string& name, const InkParams* params)
     Aov a = aov_at_sites(st, name, params);
     if (st.carried && (st.carried->lag[0] != 0 || st.carried->lag[1] != 0))
         for (const Plane*& plane : a.planes) {  // the maps where the frame shows them
-            auto shown = std::make_shared<Plane>(*plane);
-            sites_to_screen(*st.carried, {shown.get()});
+            auto shown = std::make_shared<Plane>(on_screen(*st.carried, *plane));
             a.owned.push_back(shown);
             plane = shown.get();
         }

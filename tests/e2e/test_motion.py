@@ -363,10 +363,7 @@ def test_a_shadow_that_moves_off_a_surface_leaves_it_within_four_frames(tmp):
 
 def high_frequency_energy(density, inside):
     """The energy of the density's detail finer than 7 sites (it less its 7 x 7 mean)."""
-    padded = np.pad(density, 3, mode="edge")
-    c = np.pad(np.cumsum(np.cumsum(padded, 0), 1), ((1, 0), (1, 0)))
-    mean = (c[7:, 7:] - c[:-7, 7:] - c[7:, :-7] + c[:-7, :-7]) / 49
-    return float(((density - mean)[inside] ** 2).sum())
+    return float(((density - look_stats.box_mean(density))[inside] ** 2).sum())
 
 
 @pytest.mark.parametrize("speed", [

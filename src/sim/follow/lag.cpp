@@ -104,4 +104,9 @@ void sites_to_screen(const Carried& carried, const std::vector<Plane*>& planes)
     image::shift_by_fraction(planes, -carried.lag[0], -carried.lag[1]);
 }
 
+Plane on_screen(const Carried& carried, const Plane& sites)
+{
+    return image::shifted_by_fraction(sites, -carried.lag[0], -carried.lag[1]);
+}
+
 } // namespace inkplay::sim

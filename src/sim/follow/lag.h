@@ -37,5 +37,7 @@ inline constexpr float kSameMotion = 1e-3f;
 void screen_to_sites(const Carried& carried, const std::vector<Plane*>& planes);
 /// The reverse: each plane (the state's sites) sampled at the screen's pixels.
 void sites_to_screen(const Carried& carried, const std::vector<Plane*>& planes);
+/// The same for one plane, into a new one.
+Plane on_screen(const Carried& carried, const Plane& sites);
 
 } // namespace inkplay::sim
