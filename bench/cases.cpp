@@ -10,6 +10,7 @@
 #include "io/half_pixels.h"
 #include "motion/vectors.h"
 #include "sim/follow/carry.h"
+#include "sim/follow/lag.h"
 #include "sim/pigment/palette_fit.h"
 #include "sim/paper/paper.h"
 #include "sim/paper/paper_blend.h"
@@ -211,6 +212,18 @@ sim::FrameVectors moving_vectors(int w, int h, double disc_x)
     return v;
 }
 
+/// A camera's pan of `shift` sites a frame to the right over still content: every
+/// pixel's vectors alike (the carry moves the state by whole sites, sim/follow/lag.h).
+sim::FrameVectors panning_vectors(int w, int h, float shift)
+{
+    sim::FrameVectors v;
+    v.primary = {sim::Plane(w, h), sim::Plane(w, h)};
+    v.reverse = sim::Field{sim::Plane(w, h), sim::Plane(w, h)};
+    v.primary.dx.fill(-shift);
+    v.reverse->dx.fill(shift);
+    return v;
+}
+
 /// The planes of `st` whose values `carry` changes: what a carry writes (the carry's
 /// vectors, handed over as the state's record of the motion, are moved in, not
 /// written: left out by their buffers). Found by hashing every plane before and after,
@@ -303,9 +316,18 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
         const double dx = (x - w / 2.0) / a, dy = (y - h / 2.0) / b;
         return dx * dx + dy * dy <= 1.0;
     });
+    sim::Simulation panned = wet_simulation(w, h, [](int, int) { return true; });
     sim.mutable_state().carry_along();
     stroke.mutable_state().carry_along();
+    panned.mutable_state().carry_along();
     const sim::FrameVectors before = moving_vectors(w, h, w * 0.4), now = moving_vectors(w, h, w * 0.4 + 12);
+    const sim::FrameVectors pan = panning_vectors(w, h, 0.37f);
+    // What a pan adds where the lag is kept: the frame deposited sampled at the sites
+    // (water, 5 constituents, velocity, alpha) and the frame written sampled back (RGBA).
+    std::vector<sim::Plane> lagged(13, sim::Plane(w, h));
+    std::vector<sim::Plane*> lagged_planes;
+    for (sim::Plane& p : lagged)
+        lagged_planes.push_back(&p);
     // In rounds, as the CLI runs them: a fully wet step, the carry found, then handed to
     // the state (its vectors become the state's record of the motion); a copy of it,
     // untimed, carries the stroke. Each part is stated as the median of its ratios to
@@ -319,9 +341,9 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
     for (const sim::Plane* p : written)
         copies.emplace_back(p->width(), p->height(), sim::Plane::Uninitialized{});
     const WarpsInCache cached_warps(now, written.size());
-    std::vector<double> steps, finds, transports, partlies, plain_copies, cached_warps_a_site;
+    std::vector<double> steps, finds, transports, partlies, plain_copies, cached_warps_a_site, pans, samplings;
     std::vector<double> find_steps, transport_steps, both_steps, partly_steps, partly_both_steps, copy_steps,
-        cached_warp_steps;
+        cached_warp_steps, pan_steps, sampling_steps;
     for (int r = 0; r <= (quick ? 3 : 9); ++r) { // (the first a warm-up)
         auto t0 = Clock::now();
         sim.step();
@@ -337,6 +359,12 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
         sim::carry_state(stroke.mutable_state(), std::move(copy), sim::CarryRules{});
         const double partly = seconds_since(t0);
         t0 = Clock::now();
+        sim::carry_state(panned.mutable_state(), std::move(*motion::carry_between(&pan, pan, 1.f)), sim::CarryRules{});
+        const double pan_carry = seconds_since(t0);
+        t0 = Clock::now();
+        sim::screen_to_sites(*panned.state().carried, lagged_planes);
+        const double sampling = seconds_since(t0);
+        t0 = Clock::now();
         tbb::parallel_for(0, h, [&](int y) {
             for (size_t i = 0; i < written.size(); ++i)
                 std::copy(written[i]->row(y), written[i]->row(y) + w, copies[i].row(y));
@@ -351,6 +379,8 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
         find_steps.push_back(find / step), transport_steps.push_back(transport / step);
         both_steps.push_back((find + transport) / step), partly_steps.push_back(partly / step);
         partly_both_steps.push_back((find + partly) / step);
+        pans.push_back(pan_carry), pan_steps.push_back(pan_carry / step);
+        samplings.push_back(sampling), sampling_steps.push_back(sampling / step);
     }
     const double find = median(finds), transport = median(transports), partly = median(partlies);
     std::vector<Result> results;
@@ -361,7 +391,10 @@ std::vector<Result> follow_cases(int w, int h, int threads, bool quick)
                  {"carry the state and paper", transport, median(transport_steps)},
                  {"both", find + transport, median(both_steps)},
                  {"carry, wet over a tenth", partly, median(partly_steps)},
-                 {"both, wet over a tenth", find + partly, median(partly_both_steps)}};
+                 {"both, wet over a tenth", find + partly, median(partly_both_steps)},
+                 {"a pan of 0.37 px: vectors to carry and the carry by whole sites", median(pans), median(pan_steps)},
+                 {"a pan's lag: the 13 planes of a frame deposited and written, sampled", median(samplings),
+                  median(sampling_steps)}};
     for (const auto& part : parts) {
         Result r = make("follow", w, h, threads, part.t, 0);
         r.note = OIIO::Strutil::fmt::format("  ({}: {:.1f} ms = {:.2f} fully wet steps; the step {:.1f} ms)", part.what,
