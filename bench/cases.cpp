@@ -58,6 +58,66 @@ Result stroke_case(int w, int h, int threads, bool quick)
     return tiled(r);
 }
 
+/// A shot where one object moves over a still plate (issue 36's cost: temporal follow at
+/// most twice accumulate at the same stepsPerFrame): an HD sequence of a disc crossing a
+/// plate, with its motion vectors, run by the CLI in turns in follow (the carry, the
+/// deposit where ink is new) and in accumulate, at 1 and 10 steps a frame, the output off.
+Result follow_over_accumulate(int w, int h, int threads, const std::string& inkplay, const std::string& dir)
+{
+    const int frames = 8;
+    const float move = 0.02f * w;  // a frame
+    std::vector<float> px(size_t(w) * h * 6);
+    for (int n = 1; n <= frames; ++n) {
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const bool plate = x > w / 10 && x < w - w / 10 && y > h / 7 && y < h - h / 7;
+                const double r = std::hypot(x - (0.3 * w + move * n), y - h / 2.0);
+                const float a = float(std::clamp(0.1 * h - r + 0.5, 0.0, 1.0));
+                float* p = &px[(size_t(y) * w + x) * 6];
+                const float under = plate ? 1.f : 0.f;
+                p[0] = (0.55f * under) * (1 - a) + 0.2f * a;
+                p[1] = (0.6f * under) * (1 - a) + 0.25f * a;
+                p[2] = (0.75f * under) * (1 - a) + 0.5f * a;
+                p[3] = std::max(under, a);
+                p[4] = a > 0.f ? -move : 0.f;  // (to the previous frame)
+                p[5] = 0.f;
+            }
+        OIIO::ImageSpec spec(w, h, 6, OIIO::TypeDesc::HALF);
+        spec.channelnames = {"R", "G", "B", "A", "mv.x", "mv.y"};
+        auto out = OIIO::ImageOutput::create("exr");
+        const std::string name = OIIO::Strutil::fmt::format("{}/plate.{:04d}.exr", dir, n);
+        out->open(name, spec);
+        out->write_image(OIIO::TypeFloat, px.data());
+        out->close();
+    }
+    std::vector<double> ratios[2];  // follow's time over accumulate's, at 1 and 10 steps a frame
+    std::vector<double> follow_steps;  // follow's time a step, at 10 steps a frame
+    for (int rep = 0; rep < 3; ++rep)
+        for (int s = 0; s < 2; ++s) {
+            double t[2];
+            for (int follow = 0; follow < 2; ++follow) {
+                const std::string cmd = OIIO::Strutil::fmt::format(
+                    "'{}' '{}/plate.#.exr' -o '{}/o.#.exr' -q --no-output --threads {} --set stepsPerFrame={} "
+                    "--set temporal={} --set motionVectors=custom --set motionLayer=mv --set motionX=x "
+                    "--set motionY=y --set motionDirection=backward --set motionYAxis=down",
+                    inkplay, dir, dir, threads, s ? 10 : 1, follow ? "follow" : "accumulate");
+                const auto t0 = Clock::now();
+                if (std::system((cmd + " 2>/dev/null").c_str()) != 0)
+                    std::fprintf(stderr, "inkplay-bench: failed: %s\n", cmd.c_str());
+                t[follow] = seconds_since(t0);
+            }
+            ratios[s].push_back(t[1] / t[0]);
+            if (s)
+                follow_steps.push_back(t[1] / (frames * 10));
+        }
+    Result r = make("e2e_follow", w, h, threads, median(follow_steps), sim::bytes_per_site_step());
+    r.note = OIIO::Strutil::fmt::format(
+        "  (an object moving over a still plate, {} frames: follow's time over accumulate's {:.2f} at 1 step a "
+        "frame, {:.2f} at 10; at most 2 asked)",
+        frames, median(ratios[0]), median(ratios[1]));
+    return r;
+}
+
 /// The CLI on an EXR sequence, with and without writing the output.
 std::vector<Result> e2e_cases(int w, int h, int threads, const std::string& inkplay)
 {
@@ -105,6 +165,8 @@ std::vector<Result> e2e_cases(int w, int h, int threads, const std::string& inkp
         r.note = OIIO::Strutil::fmt::format("  ({:.1f} steps/s, EXR {})", 1.0 / t, off ? "not written" : "written");
         results.push_back(r);
     }
+    if (!failed)
+        results.push_back(follow_over_accumulate(w, h, threads, inkplay, dir));
     fs::remove_all(dir);
     return results;
 }
