@@ -59,5 +59,5 @@ endif()
 # The benchmark runs by hand (README "Performance"); here only its smoke test: every
 # case runs on small grids and the JSON is well formed.
 add_test(NAME bench.quick_json COMMAND ${SYSTEM_PYTHON} -c
-  "import json,subprocess,sys; r=json.loads(subprocess.run([sys.argv[1],'--quick','--json'],check=True,capture_output=True,text=True).stdout); cases={x['case'] for x in r}; assert cases=={'full','stroke10','lbm','anchor','paper','follow','pigments','direction','write','e2e','e2e_nowrite'}, cases; assert all(x['mlups']>0 and x['stream_gbps']>0 and (x['bytes_per_site']>0 or x['case'] in ('paper','follow','write')) for x in r); assert {x['threads'] for x in r}=={1,2}; print(len(r),'results')"
+  "import json,subprocess,sys; r=json.loads(subprocess.run([sys.argv[1],'--quick','--json'],check=True,capture_output=True,text=True).stdout); cases={x['case'] for x in r}; assert cases=={'full','stroke10','lbm','anchor','paper','follow','pigments','direction','write','e2e','e2e_nowrite','e2e_follow'}, cases; assert all(x['mlups']>0 and x['stream_gbps']>0 and (x['bytes_per_site']>0 or x['case'] in ('paper','follow','write')) for x in r); assert {x['threads'] for x in r}=={1,2}; print(len(r),'results')"
   $<TARGET_FILE:inkplay-bench>)
