@@ -235,11 +235,7 @@ void Simulation::step()
     else
         for_tiles(m_active, [&](Tile tile, TileBooks& books) { fast::seep(st, p, velocity, impose, tile, books); });
     m_pending_velocity.reset();
-    // The dry paper around each site, from the rho the flow phases start from (both
-    // paths: seep left it in st.rho), for the boundary's evaporation (edge_band.h).
-    m_scratch.need_dry_share(st.width(), st.height());
-    const EdgeBandKernel band = edge_band_kernel(p.edge_band);
-    for_tiles(m_active, [&](Tile tile, TileBooks&) { edge_band(st, st.rho, band, m_scratch.dry_share, tile); });
+    edge_band_phase();
     if (m_reference)
         reference_phases();
     else
@@ -264,6 +260,61 @@ const Evaporation& Simulation::last_evaporation() const
     if (!m_evaporation_counted)
         throw Error(ErrorKind::internal, "the last step did not count its evaporation (Simulation::count_evaporation)");
     return m_evaporation;
+}
+
+void Simulation::edge_band_phase()
+{
+    // The dry paper around each site, from the rho the flow phases start from (both
+    // paths: seep left it in st.rho), for the boundary's evaporation (edge_band.h). A
+    // tile with no dry site within the band's reach has a share of 0 everywhere, as
+    // edge_band() would find: which tiles hold a dry site is read first (each active
+    // tile's own rows, to its first dry site), so that the tiles of a wet area do not
+    // each read the reach around them (three times their own rows).
+    State& st = m_state;
+    m_scratch.need_dry_share(st.width(), st.height());
+    const EdgeBandKernel band = edge_band_kernel(m_params.edge_band);
+    m_dry_in.assign(m_tiles.size(), 1);  // (a tile that does not run holds no water)
+    parallel_for_index(m_active.size(), [&](size_t i) {
+        const Tile& tile = m_tiles[size_t(m_active[i])];
+        bool dry = false;
+        for (int y = tile.y0; y < tile.y1 && !dry; ++y) {
+            const float* rho = st.rho.row(y);
+            for (int x = tile.x0; x < tile.x1; ++x)
+                dry |= !(rho[x] > 0.f);
+        }
+        m_dry_in[size_t(m_active[i])] = dry;
+    });
+    // The tiles within the band's reach of a tile: every tile but the last of a row or
+    // column is the first's size, so (radius / size + 1) whole tiles hold more than the
+    // radius, and one more covers a short last tile on a periodic canvas.
+    const Tile& first = m_tiles[0];
+    const int reach_x = band.radius / (first.x1 - first.x0) + 2, reach_y = band.radius / (first.y1 - first.y0) + 2;
+    auto dry_within_reach = [&](int t) {
+        const int tx = t % m_tiles_x, ty = t / m_tiles_x;
+        for (int j = -reach_y; j <= reach_y; ++j)
+            for (int i = -reach_x; i <= reach_x; ++i) {
+                int nx = tx + i, ny = ty + j;
+                if (st.periodic) {
+                    nx = (nx % m_tiles_x + m_tiles_x) % m_tiles_x;
+                    ny = (ny % m_tiles_y + m_tiles_y) % m_tiles_y;
+                } else if (nx < 0 || ny < 0 || nx >= m_tiles_x || ny >= m_tiles_y) {
+                    continue;  // (outside a closed canvas is a wall, not dry paper)
+                }
+                if (m_dry_in[size_t(ny) * size_t(m_tiles_x) + size_t(nx)])
+                    return true;
+            }
+        return false;
+    };
+    Plane& share = m_scratch.dry_share;
+    parallel_for_index(m_active.size(), [&](size_t i) {
+        const int t = m_active[i];
+        const Tile& tile = m_tiles[size_t(t)];
+        if (dry_within_reach(t))
+            edge_band(st, st.rho, band, share, tile);
+        else
+            for (int y = tile.y0; y < tile.y1; ++y)
+                std::fill(share.row(y) + tile.x0, share.row(y) + tile.x1, 0.f);
+    });
 }
 
 void Simulation::reference_phases()

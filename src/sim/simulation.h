@@ -100,6 +100,7 @@ private:
     void reference_phases();  ///< blocking .. fixture, the plain phases, one pass each
     void fused_phases();      ///< the same with the fast kernels, the lattice's fused in one sweep
     void transport();         ///< pigment transport and fixture (transport.h), both paths
+    void edge_band_phase();   ///< the dry paper around each site (edge_band.h), both paths
 
     State m_state;
     bool m_reference = false;
@@ -118,6 +119,7 @@ private:
     std::vector<std::uint8_t> m_water_now, m_water_before;  ///< per tile, end of the last two steps
     std::vector<int> m_active, m_all;
     std::vector<fast::TileRow> m_rows;        ///< m_active cut into tile rows (stream_band)
+    std::vector<std::uint8_t> m_dry_in;       ///< per tile: it holds a dry site (edge_band_phase)
     std::vector<Tile> m_spans;  ///< m_active's runs of adjacent tiles in a tile row, each one Tile (spans())
     int m_last_active = 0;
 };
