@@ -1,5 +1,5 @@
 # inkplay-bench: the project's benchmark (docs/performance.md), built by default, run by hand (README).
-add_executable(inkplay-bench main.cpp cases.cpp measure.cpp lattice_cases.cpp stream_triad.cpp anchor_lbm.cpp)
+add_executable(inkplay-bench main.cpp cases.cpp follow_cases.cpp measure.cpp lattice_cases.cpp stream_triad.cpp anchor_lbm.cpp)
 target_link_libraries(inkplay-bench PRIVATE inkplay_run)
 set_target_properties(inkplay-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_dependencies(inkplay-bench inkplay)
