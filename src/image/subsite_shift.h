@@ -7,8 +7,9 @@
 /// Separable Catmull-Rom (cubic convolution with a = -1/2, Keys 1981), each pass
 /// limited to the two taps it falls between, so that it makes no ring, no value below
 /// the least or above the greatest of its neighbours (no negative ink), and keeps more
-/// of the finest detail than bilinear, whose half-pixel shift takes all of it at the
-/// Nyquist frequency. A whole shift copies; past an edge the edge's value.
+/// of the fine detail than bilinear. (At a shift of exactly half a pixel every
+/// interpolating kernel loses the Nyquist frequency.) A whole shift copies; past an edge
+/// the edge's value.
 
 #include "image/plane.h"
 

@@ -120,7 +120,7 @@ private:
     std::vector<int> m_active, m_all;
     std::vector<fast::TileRow> m_rows;        ///< m_active cut into tile rows (stream_band)
     std::vector<std::uint8_t> m_dry_in;       ///< per tile: it holds a dry site (edge_band_phase)
-    std::vector<Tile> m_spans;  ///< m_active's runs of adjacent tiles in a tile row, each one Tile (spans())
+    std::vector<Tile> m_spans;  ///< m_active's runs of adjacent tiles in a tile row, each one Tile (plan_step)
     int m_last_active = 0;
 };
 
